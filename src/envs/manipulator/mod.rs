@@ -1,0 +1,67 @@
+//! The L2R dexterous manipulator (arm and hand) and its reward API.
+
+use crate::lang::schema::{function, param, FunctionKind, ProgramKind, Schema, ValueType};
+
+/// The scene's objects and sites, as L2R names them.
+pub const OBJECTS: [&str; 9] = [
+    "palm",
+    "apple",
+    "banana",
+    "box",
+    "bowl",
+    "drawer_handle",
+    "faucet_handle",
+    "drawer_center",
+    "rest_position",
+];
+
+/// The articulated joints.
+pub const JOINTS: [&str; 2] = ["drawer", "faucet"];
+
+/// `manipulator-reward`: L2R's Reward Coder API for the manipulator.
+pub fn reward_schema() -> Schema {
+    let obj = || ValueType::Name("object".into());
+    Schema::new("manipulator-reward", ProgramKind::Reward)
+        .describe("A 7-DoF Franka-like arm with a five-fingered hand over a table with an apple, a banana, a box, a bowl, a drawer and a faucet. Reward programs set terms; a model-predictive controller finds the motion.")
+        .entity_set("object", &OBJECTS)
+        .entity_set("joint", &JOINTS)
+        .function(function(
+            "set_l2_distance_reward",
+            FunctionKind::Setter,
+            vec![param("name_obj_A", obj(), "first object"), param("name_obj_B", obj(), "second object")],
+            ValueType::Unit,
+            "Reward bringing two objects close together",
+        ))
+        .function(function(
+            "set_obj_orientation_reward",
+            FunctionKind::Setter,
+            vec![param("name_obj", obj(), "the object"), param("x_axis_rotation_radians", ValueType::Float, "target rotation about the world x axis in radians")],
+            ValueType::Unit,
+            "Reward an object orientation",
+        ))
+        .function(function(
+            "set_joint_fraction_reward",
+            FunctionKind::Setter,
+            vec![
+                param("name_joint", ValueType::Name("joint".into()), "the joint"),
+                param("fraction", ValueType::Float, "0 closed, 1 fully open").range(0.0, 1.0),
+            ],
+            ValueType::Unit,
+            "Reward a joint opening fraction",
+        ))
+        .function(function(
+            "set_obj_z_position_reward",
+            FunctionKind::Setter,
+            vec![param("name_obj", obj(), "the object"), param("z_height", ValueType::Float, "target height above the floor in metres")],
+            ValueType::Unit,
+            "Reward an object height",
+        ))
+        .function(function("reset_reward", FunctionKind::Reset, vec![], ValueType::Unit, "Restore every reward term to its default"))
+        .function(function(
+            "execute_plan",
+            FunctionKind::Plan,
+            vec![param("duration", ValueType::Float, "seconds to run the planner").default(2.0)],
+            ValueType::Unit,
+            "Run the planner with the current reward for the given time",
+        ))
+}

@@ -1,0 +1,68 @@
+//! The L2R quadruped and its reward API.
+
+use crate::lang::schema::{function, param, FunctionKind, Schema, ValueType};
+
+/// The four feet, as L2R names them.
+pub const FEET: [&str; 4] = ["front_left", "back_left", "front_right", "back_right"];
+
+/// `quadruped-reward`: L2R's Reward Coder API for the quadruped.
+pub fn reward_schema() -> Schema {
+    let f = ValueType::Float;
+    Schema::new("quadruped-reward", crate::lang::schema::ProgramKind::Reward)
+        .describe("A 12-DoF quadruped (3 joints per leg), about 0.3 m torso height standing. Reward programs set targets for the torso and feet; a model-predictive controller finds the motion.")
+        .entity_set("foot", &FEET)
+        .function(
+            function(
+                "set_torso_targets",
+                FunctionKind::Setter,
+                vec![
+                    param("target_torso_height", f.clone(), "torso height above the ground in metres").optional().range(0.0, 1.0),
+                    param("target_torso_pitch", f.clone(), "pitch in radians; positive looks up").optional().range(-3.15, 3.15),
+                    param("target_torso_roll", f.clone(), "roll in radians").optional().range(-3.15, 3.15),
+                    param("target_torso_location_xy", ValueType::Vec(2), "world xy position in metres").optional(),
+                    param("target_torso_velocity_xy", ValueType::Vec(2), "velocity in the torso frame (x forward, y left) in m/s").optional(),
+                    param("target_torso_heading", f.clone(), "heading in radians in [0, 2π): 0 east, π/2 north, π west").optional().range(0.0, std::f64::consts::TAU),
+                    param("target_turning_speed", f.clone(), "yaw rate in rad/s").optional(),
+                ],
+                ValueType::Unit,
+                "Set torso targets",
+            )
+            .exactly_one_unset(&["target_torso_location_xy", "target_torso_velocity_xy"])
+            .exactly_one_unset(&["target_torso_heading", "target_turning_speed"]),
+        )
+        .function(function(
+            "set_feet_pos_parameters",
+            FunctionKind::Setter,
+            vec![
+                param("foot_name", ValueType::Name("foot".into()), "which foot"),
+                param("lift_height", f.clone(), "foot height above the ground in metres; 0 touches the ground").optional(),
+                param("extend_forward", f.clone(), "forward offset from the hip in metres").optional(),
+                param("move_inward", f.clone(), "inward offset from the hip in metres").optional(),
+            ],
+            ValueType::Unit,
+            "Set a foot's position targets; `()` disables a term",
+        ))
+        .function(function(
+            "set_feet_stepping_parameters",
+            FunctionKind::Setter,
+            vec![
+                param("foot_name", ValueType::Name("foot".into()), "which foot"),
+                param("stepping_frequency", f.clone(), "steps per second").range(0.0, 10.0),
+                param("air_ratio", f.clone(), "fraction of a cycle in the air").range(0.0, 1.0),
+                param("phase_offset", f.clone(), "phase of this foot in the cycle").range(0.0, 1.0),
+                param("swing_up_down", f.clone(), "step height in metres"),
+                param("swing_forward_back", f.clone(), "step length in metres"),
+                param("should_activate", ValueType::Bool, "whether the stepping term is on"),
+            ],
+            ValueType::Unit,
+            "Make a foot step periodically; its target follows max(a sin(2πbt + c), 0)",
+        ))
+        .function(function("reset_reward", FunctionKind::Reset, vec![], ValueType::Unit, "Restore every reward term to its default"))
+        .function(function(
+            "execute_plan",
+            FunctionKind::Plan,
+            vec![param("plan_duration", f, "seconds to run the planner").default(2.0)],
+            ValueType::Unit,
+            "Run the planner with the current reward for the given time",
+        ))
+}

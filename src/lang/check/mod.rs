@@ -1,0 +1,692 @@
+//! The type checker: rhai's AST in, typed IR and diagnostics out.
+//!
+//! Helper functions have untyped parameters in Rhai; the checker types
+//! them by instantiating each helper once per list of argument types at its
+//! call sites (no recursion exists, so this always ends). The entry's
+//! parameters are typed by the schema. Every diagnostic carries a span and,
+//! where the repair is mechanical, a fix.
+
+mod bound;
+mod call;
+mod expr;
+mod stmt;
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+use rhai::{ASTNode, Position, AST};
+
+use super::builtins;
+use super::diagnostic::{Code, Diagnostic};
+use super::ir::{Block, Function, Local, LocalId, Program, TExpr};
+use super::schema::{ProgramKind, Schema};
+use super::source::{SourceText, Span};
+use super::types::Ty;
+
+/// A script function as rhai parsed it.
+struct FnDef<'a> {
+    params: Vec<String>,
+    body: Vec<&'a rhai::Stmt>,
+    /// Span of the name in `fn name(`.
+    name_span: Span,
+    /// Byte offset of the `)` closing the parameter list.
+    params_close: Option<usize>,
+}
+
+/// Per-instance state while checking one function body.
+struct FnCx {
+    name: String,
+    locals: Vec<Local>,
+    scopes: Vec<Vec<(String, LocalId)>>,
+    /// Values of `const` integers, for `zeros(N)` and `0..N`.
+    consts: HashMap<LocalId, i64>,
+    /// Span of an integer literal initialising a local, to fix `let x = 0`.
+    int_inits: HashMap<LocalId, Span>,
+    /// Types and spans of every `return`.
+    returns: Vec<(Ty, Span)>,
+    loop_depth: usize,
+    /// For the entry controller: where to add a missing parameter.
+    params_close: Option<usize>,
+    is_entry: bool,
+}
+
+impl FnCx {
+    fn new(name: &str, params_close: Option<usize>, is_entry: bool) -> Self {
+        Self {
+            name: name.to_string(),
+            locals: Vec::new(),
+            scopes: vec![Vec::new()],
+            consts: HashMap::new(),
+            int_inits: HashMap::new(),
+            returns: Vec::new(),
+            loop_depth: 0,
+            params_close,
+            is_entry,
+        }
+    }
+
+    fn declare(&mut self, name: &str, ty: Ty, mutable: bool) -> LocalId {
+        let id = LocalId(self.locals.len() as u32);
+        self.locals.push(Local {
+            name: name.to_string(),
+            ty,
+            mutable,
+        });
+        if let Some(scope) = self.scopes.last_mut() {
+            scope.push((name.to_string(), id));
+        }
+        id
+    }
+
+    fn lookup(&self, name: &str) -> Option<LocalId> {
+        self.scopes
+            .iter()
+            .rev()
+            .flat_map(|s| s.iter().rev())
+            .find(|(n, _)| n == name)
+            .map(|(_, id)| *id)
+    }
+
+    fn visible_names(&self) -> Vec<String> {
+        self.scopes
+            .iter()
+            .flatten()
+            .map(|(n, _)| n.clone())
+            .collect()
+    }
+}
+
+/// Checks one parsed program against a schema.
+pub(crate) struct Checker<'a> {
+    src: &'a SourceText,
+    schema: &'a Schema,
+    fns: BTreeMap<String, FnDef<'a>>,
+    instances: Vec<Option<Function>>,
+    instance_keys: HashMap<(String, Vec<Ty>), usize>,
+    used: HashSet<String>,
+    diags: Vec<Diagnostic>,
+}
+
+/// Check `ast` (parsed from `src`) against `schema`.
+pub(crate) fn check(
+    src: &SourceText,
+    ast: &AST,
+    schema: &Schema,
+) -> (Option<Program>, Vec<Diagnostic>) {
+    let mut checker = Checker {
+        src,
+        schema,
+        fns: BTreeMap::new(),
+        instances: Vec::new(),
+        instance_keys: HashMap::new(),
+        used: HashSet::new(),
+        diags: Vec::new(),
+    };
+    let top = checker.collect_functions(ast);
+    if checker.reject_recursion() {
+        return (None, checker.diags);
+    }
+    let (entry, inputs) = match &schema.kind {
+        ProgramKind::Controller { entry, .. } => {
+            checker.reject_top_level_code(&top);
+            match checker.check_controller(entry) {
+                Some(x) => x,
+                None => return (None, checker.diags),
+            }
+        }
+        ProgramKind::Reward => (checker.check_reward(&top), Vec::new()),
+    };
+    checker.warn_unused();
+    let functions: Vec<Function> = checker
+        .instances
+        .into_iter()
+        .map(Option::unwrap_or_else_default)
+        .collect();
+    let mut program = Program {
+        functions,
+        entry,
+        inputs,
+        op_bound: 0,
+    };
+    program.op_bound = bound::operation_bound(&program);
+    let mut diags = checker.diags;
+    if program.op_bound > schema.max_operations {
+        diags.push(
+            Diagnostic::error(
+                Code::OperationBound,
+                Span::new(0, 0),
+                format!(
+                    "one call may run up to {} operations, over the budget of {}",
+                    program.op_bound, schema.max_operations
+                ),
+            )
+            .with_label("the whole program")
+            .with_help("make loop ranges smaller or move work out of loops"),
+        );
+    }
+    if diags.iter().any(Diagnostic::is_error) {
+        (None, diags)
+    } else {
+        (Some(program), diags)
+    }
+}
+
+trait UnwrapOrDefault {
+    fn unwrap_or_else_default(self) -> Function;
+}
+
+impl UnwrapOrDefault for Option<Function> {
+    fn unwrap_or_else_default(self) -> Function {
+        self.unwrap_or_else(|| Function {
+            name: "<unchecked>".into(),
+            params: Vec::new(),
+            locals: Vec::new(),
+            body: Block::default(),
+            ret: Ty::Error,
+        })
+    }
+}
+
+impl<'a> Checker<'a> {
+    fn span(&self, pos: Position) -> Span {
+        self.src.span_at(pos)
+    }
+
+    fn error(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    /// Collect script functions and the top-level statements. Function
+    /// bodies are only reachable through `AST::walk` (rhai does not export
+    /// their payload type), so each walked top-level statement is assigned
+    /// to the function whose body span contains it.
+    fn collect_functions(&mut self, ast: &'a AST) -> Vec<&'a rhai::Stmt> {
+        let main_count = ast.statements().len();
+        let mut defs: Vec<(&'a rhai::ScriptFuncDef, Position, Position)> = ast
+            .iter_fn_def()
+            .map(|f| (&**f, f.body.start_position(), f.body.end_position()))
+            .collect();
+        defs.sort_by_key(|(_, start, _)| (start.line(), start.position()));
+        let mut bodies: Vec<Vec<&'a rhai::Stmt>> = vec![Vec::new(); defs.len()];
+        let mut seen = 0usize;
+        let key = |p: Position| (p.line().unwrap_or(0), p.position().unwrap_or(0));
+        ast.walk(&mut |path: &[ASTNode]| {
+            if let [ASTNode::Stmt(stmt)] = path {
+                if seen >= main_count {
+                    let at = key(stmt.position());
+                    if let Some(i) = defs
+                        .iter()
+                        .position(|(_, s, e)| key(*s) <= at && at <= key(*e))
+                    {
+                        // SAFETY of lifetimes: the walk borrows `ast` for 'a.
+                        bodies[i].push(unsafe_extend(stmt));
+                    }
+                }
+                seen += 1;
+            }
+            true
+        });
+        for ((def, start, _), body) in defs.into_iter().zip(bodies) {
+            let name = def.name.to_string();
+            let name_span = self.fn_name_span(&name, start);
+            let params_close = self.src.text()[name_span.end..]
+                .find(')')
+                .map(|i| name_span.end + i);
+            if name.starts_with("anon$") {
+                self.error(
+                    Diagnostic::error(
+                        Code::Closure,
+                        self.span(start),
+                        "closures are not part of lingo",
+                    )
+                    .with_label("anonymous function")
+                    .with_help("write a named helper `fn` and call it"),
+                );
+                continue;
+            }
+            if builtins::is_reserved(&name) || self.schema.function_decl(&name).is_some() {
+                self.error(
+                    Diagnostic::error(
+                        Code::RedefinedBuiltin,
+                        name_span,
+                        format!("`{name}` is already defined by lingo"),
+                    )
+                    .with_label("redefines a builtin or schema function")
+                    .with_help("give the helper another name"),
+                );
+                continue;
+            }
+            if self.fns.contains_key(&name) {
+                self.error(
+                    Diagnostic::error(
+                        Code::DuplicateFunction,
+                        name_span,
+                        format!("`{name}` is defined twice"),
+                    )
+                    .with_label("second definition")
+                    .with_help("lingo functions cannot be overloaded by arity; rename one"),
+                );
+                continue;
+            }
+            self.fns.insert(
+                name,
+                FnDef {
+                    params: def.params.iter().map(|p| p.to_string()).collect(),
+                    body,
+                    name_span,
+                    params_close,
+                },
+            );
+        }
+        ast.statements().iter().collect()
+    }
+
+    /// The span of `name` in `fn name(` nearest before a body position.
+    fn fn_name_span(&self, name: &str, body_start: Position) -> Span {
+        let text = self.src.text();
+        let limit = self.src.span_at(body_start).start.min(text.len());
+        let needle = format!("fn {name}");
+        match text[..limit].rfind(&needle) {
+            Some(i) => Span::new(i + 3, i + 3 + name.len()),
+            None => Span::point(limit),
+        }
+    }
+
+    /// Report every cycle in the call graph; true when there was one.
+    fn reject_recursion(&mut self) -> bool {
+        let mut graph: BTreeMap<String, Vec<String>> = BTreeMap::new();
+        for (name, def) in &self.fns {
+            let mut calls = Vec::new();
+            for stmt in &def.body {
+                stmt.walk(&mut Vec::new(), &mut |path: &[ASTNode]| {
+                    if let Some(ASTNode::Expr(
+                        rhai::Expr::FnCall(fc, _) | rhai::Expr::MethodCall(fc, _),
+                    )) = path.last()
+                    {
+                        if self.fns.contains_key(fc.name.as_str()) {
+                            calls.push(fc.name.to_string());
+                        }
+                    }
+                    true
+                });
+            }
+            calls.sort();
+            calls.dedup();
+            graph.insert(name.clone(), calls);
+        }
+        let mut reported = HashSet::new();
+        let mut found = false;
+        for start in graph.keys().map(String::as_str) {
+            // Depth-first search for a path back to `start`.
+            let mut stack = vec![(start.to_string(), vec![start.to_string()])];
+            let mut visited = HashSet::new();
+            while let Some((node, path)) = stack.pop() {
+                for next in graph.get(node.as_str()).into_iter().flatten() {
+                    if next == start {
+                        let mut cycle = path.clone();
+                        cycle.push(next.clone());
+                        let mut key = cycle[..cycle.len() - 1].to_vec();
+                        key.sort();
+                        if reported.insert(key) {
+                            found = true;
+                            let span = self.fns[start].name_span;
+                            let direct = cycle.len() == 2;
+                            self.error(
+                                Diagnostic::error(
+                                    Code::Recursion,
+                                    span,
+                                    if direct {
+                                        format!("`{start}` calls itself")
+                                    } else {
+                                        format!("`{start}` calls itself through {}", cycle.join(" -> "))
+                                    },
+                                )
+                                .with_label("recursive function")
+                                .with_note(format!("call cycle: {}", cycle.join(" -> ")))
+                                .with_help("lingo programs must finish in a bounded number of steps; use a `for` loop over a constant range"),
+                            );
+                        }
+                    } else if visited.insert(next.clone()) {
+                        let mut p = path.clone();
+                        p.push(next.clone());
+                        stack.push((next.clone(), p));
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    fn reject_top_level_code(&mut self, top: &[&rhai::Stmt]) {
+        for stmt in top {
+            if matches!(stmt, rhai::Stmt::Noop(_)) {
+                continue;
+            }
+            let span = self.span(stmt.position());
+            let mut d = Diagnostic::error(
+                Code::TopLevelCode,
+                span,
+                "controller programs define functions only",
+            )
+            .with_label("code outside any function");
+            d = if matches!(stmt, rhai::Stmt::Var(..)) {
+                d.with_help("Rhai functions cannot see top-level variables; declare it inside `fn controller`")
+            } else {
+                d.with_help("move this into `fn controller`, which the host calls each step")
+            };
+            self.error(d);
+        }
+    }
+
+    /// Check the entry controller; returns the entry instance and the
+    /// schema input bound to each parameter.
+    fn check_controller(&mut self, entry: &str) -> Option<(usize, Vec<usize>)> {
+        let Some(def) = self.fns.get(entry) else {
+            let near = self.fns.keys().map(String::as_str).collect::<Vec<_>>();
+            let mut d = Diagnostic::error(
+                Code::MissingEntry,
+                Span::point(0),
+                format!("no `fn {entry}(...)` in the program"),
+            )
+            .with_label("the host calls this function every step")
+            .with_help(format!(
+                "define `fn {entry}({}) {{ ... }}` returning the action",
+                self.schema
+                    .inputs
+                    .iter()
+                    .take(3)
+                    .map(|i| i.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+            if let Some(n) = nearest(entry, &near) {
+                d = d.with_note(format!(
+                    "a function `{n}` exists; the entry must be named `{entry}`"
+                ));
+            }
+            self.error(d);
+            return None;
+        };
+        let (params, name_span, params_close) =
+            (def.params.clone(), def.name_span, def.params_close);
+        let mut inputs = Vec::new();
+        let mut types = Vec::new();
+        let mut ok = true;
+        let input_names: Vec<&str> = self.schema.inputs.iter().map(|i| i.name.as_str()).collect();
+        for p in &params {
+            match self.schema.inputs.iter().position(|i| &i.name == p) {
+                Some(i) => {
+                    inputs.push(i);
+                    types.push(self.schema.ty(&self.schema.inputs[i].ty));
+                }
+                None => {
+                    ok = false;
+                    let span = self.param_span(name_span, p);
+                    let mut d = Diagnostic::error(
+                        Code::UnknownInput,
+                        span,
+                        format!("`{p}` is not an input of {}", self.schema.name),
+                    )
+                    .with_label("unknown input")
+                    .with_note(format!("inputs: {}", input_names.join(", ")));
+                    if let Some(n) = nearest(p, &input_names) {
+                        d = d.with_fix(format!("use the input `{n}`"), span, n);
+                    }
+                    self.error(d);
+                }
+            }
+        }
+        if !ok {
+            return None;
+        }
+        self.used.insert(entry.to_string());
+        let (index, ret) = self.instantiate(entry, types, true, params_close)?;
+        if let ProgramKind::Controller { output, .. } = &self.schema.kind {
+            let want = self.schema.ty(output);
+            if ret != Ty::Error && !ret.coerces_to(want) {
+                let what = if ret == Ty::Unit {
+                    "nothing".to_string()
+                } else {
+                    format!("a `{ret}`")
+                };
+                self.error(
+                    Diagnostic::error(
+                        Code::WrongOutput,
+                        name_span,
+                        format!(
+                            "`{entry}` returns {what}, but {} expects a `{want}`",
+                            self.schema.name
+                        ),
+                    )
+                    .with_label(format!("must return {want}"))
+                    .with_help(match want {
+                        Ty::Vec(n) => format!(
+                            "return a {n}-component vector, e.g. `let out = zeros({n}); ... out`"
+                        ),
+                        _ => format!("return a {want}"),
+                    }),
+                );
+            }
+        }
+        Some((index, inputs))
+    }
+
+    fn param_span(&self, name_span: Span, param: &str) -> Span {
+        let text = self.src.text();
+        let from = name_span.end.min(text.len());
+        let close = text[from..].find(')').map_or(text.len(), |i| from + i);
+        let mut at = from;
+        while let Some(i) = text[at..close].find(param) {
+            let s = at + i;
+            let before = text[..s]
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_alphanumeric() || c == '_');
+            let after = text[s + param.len()..]
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_alphanumeric() || c == '_');
+            if !before && !after {
+                return Span::new(s, s + param.len());
+            }
+            at = s + param.len();
+        }
+        name_span
+    }
+
+    /// Check a reward program's top level as the function `main`.
+    fn check_reward(&mut self, top: &[&'a rhai::Stmt]) -> usize {
+        let index = self.instances.len();
+        self.instances.push(None);
+        let mut cx = FnCx::new("main", None, true);
+        let checked = self.block(&mut cx, top, false);
+        let function = Function {
+            name: "main".into(),
+            params: Vec::new(),
+            locals: cx.locals,
+            body: checked.block,
+            ret: Ty::Unit,
+        };
+        let plans = self.plan_calls(&function);
+        self.instances[index] = Some(function);
+        if plans == 0 && !self.diags.iter().any(Diagnostic::is_error) {
+            let end = self.src.text().trim_end().len();
+            self.error(
+                Diagnostic::error(
+                    Code::NoExecutePlan,
+                    Span::point(end),
+                    "the reward program never calls `execute_plan`",
+                )
+                .with_label("nothing is planned")
+                .with_help(
+                    "end the program with `execute_plan();` (2 s) or `execute_plan(seconds);`",
+                )
+                .with_fix_edits(
+                    "plan for the default duration",
+                    vec![super::diagnostic::Edit {
+                        span: Span::point(end),
+                        replacement: "\nexecute_plan();".into(),
+                    }],
+                    super::diagnostic::Applicability::MaybeIncorrect,
+                ),
+            );
+        }
+        index
+    }
+
+    fn plan_calls(&self, f: &Function) -> usize {
+        let plan_fns: Vec<usize> = self
+            .schema
+            .functions
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| d.kind == super::schema::FunctionKind::Plan)
+            .map(|(i, _)| i)
+            .collect();
+        let mut n = 0;
+        let mut called = Vec::new();
+        super::ir::visit_exprs(&f.body, &mut |e: &TExpr| match &e.kind {
+            super::ir::Expr::Schema(i, _) if plan_fns.contains(i) => n += 1,
+            super::ir::Expr::Call(i, _) => called.push(*i),
+            _ => {}
+        });
+        n + called
+            .into_iter()
+            .filter_map(|i| self.instances.get(i).and_then(Option::as_ref))
+            .map(|f| self.plan_calls(f))
+            .sum::<usize>()
+    }
+
+    /// The instance of `name` for these argument types, checking its body
+    /// the first time. Returns the instance index and its return type.
+    fn instantiate(
+        &mut self,
+        name: &str,
+        types: Vec<Ty>,
+        is_entry: bool,
+        params_close: Option<usize>,
+    ) -> Option<(usize, Ty)> {
+        let key = (name.to_string(), types.clone());
+        if let Some(&i) = self.instance_keys.get(&key) {
+            return Some((i, self.instances[i].as_ref().map_or(Ty::Error, |f| f.ret)));
+        }
+        let def = self.fns.get(name)?;
+        let (params, body) = (def.params.clone(), def.body.clone());
+        let index = self.instances.len();
+        self.instances.push(None);
+        self.instance_keys.insert(key, index);
+        let mut cx = FnCx::new(name, params_close, is_entry);
+        let param_ids: Vec<LocalId> = params
+            .iter()
+            .zip(&types)
+            .map(|(p, t)| cx.declare(p, *t, true))
+            .collect();
+        let checked = self.block(&mut cx, &body, true);
+        let ret = self.return_type(&mut cx, &checked);
+        let mut body = checked.block;
+        stmt::coerce_returns(&mut body, ret);
+        self.instances[index] = Some(Function {
+            name: name.to_string(),
+            params: param_ids,
+            locals: cx.locals,
+            body,
+            ret,
+        });
+        Some((index, ret))
+    }
+
+    fn return_type(&mut self, cx: &mut FnCx, body: &stmt::Checked) -> Ty {
+        let mut sites = std::mem::take(&mut cx.returns);
+        if !body.diverges {
+            let span = body.block.tail.as_ref().map_or(Span::point(0), |t| t.span);
+            sites.push((body.ty, span));
+        }
+        let mut ret: Option<Ty> = None;
+        for (ty, span) in sites {
+            ret = match ret {
+                None => Some(ty),
+                Some(r) => match unify(r, ty) {
+                    Some(u) => Some(u),
+                    None => {
+                        self.error(
+                            Diagnostic::error(
+                                Code::TypeMismatch,
+                                span,
+                                format!("`{}` returns `{r}` elsewhere but `{ty}` here", cx.name),
+                            )
+                            .with_label(format!("this is `{ty}`"))
+                            .with_help("every path through a function must return the same type"),
+                        );
+                        Some(Ty::Error)
+                    }
+                },
+            };
+        }
+        ret.unwrap_or(Ty::Unit)
+    }
+
+    fn warn_unused(&mut self) {
+        let called: HashSet<String> = self.instance_keys.keys().map(|(n, _)| n.clone()).collect();
+        for (name, def) in &self.fns {
+            if !called.contains(name) && !self.used.contains(name) {
+                self.diags.push(
+                    Diagnostic::warning(
+                        Code::UnusedFunction,
+                        def.name_span,
+                        format!("function `{name}` is never called"),
+                    )
+                    .with_label("unused, so not checked")
+                    .with_help("remove it, or call it from the entry"),
+                );
+            }
+        }
+    }
+}
+
+/// Keep a `&Stmt` from the walk callback for the AST's lifetime. The walk
+/// hands out `&'a Stmt` behind an `ASTNode` whose lifetime the callback
+/// signature shortens; the statement itself lives in the AST for `'a`.
+fn unsafe_extend<'a>(stmt: &&rhai::Stmt) -> &'a rhai::Stmt {
+    // SAFETY: `stmt` points into the `AST` borrowed for `'a` by
+    // `collect_functions`; nothing is moved or dropped while the checker
+    // runs, so the reference stays valid for `'a`.
+    unsafe { &*(*stmt as *const rhai::Stmt) }
+}
+
+/// The common type of two branches or returns.
+pub(crate) fn unify(a: Ty, b: Ty) -> Option<Ty> {
+    match (a, b) {
+        _ if a == b => Some(a),
+        (Ty::Error, t) | (t, Ty::Error) => Some(t),
+        (Ty::Int, Ty::Float) | (Ty::Float, Ty::Int) => Some(Ty::Float),
+        _ => None,
+    }
+}
+
+/// The candidate nearest to `name`, if near enough to be a likely typo.
+pub(crate) fn nearest<'n>(name: &str, candidates: &[&'n str]) -> Option<&'n str> {
+    let lower = name.to_ascii_lowercase();
+    candidates
+        .iter()
+        .map(|c| {
+            (
+                strsim::damerau_levenshtein(&lower, &c.to_ascii_lowercase()),
+                *c,
+            )
+        })
+        .filter(|(d, c)| {
+            *d <= (c.len().max(name.len()) / 3).max(1)
+                || c.contains(&lower)
+                || lower.contains(&c.to_ascii_lowercase())
+        })
+        .min_by_key(|(d, c)| (*d, c.len()))
+        .map(|(_, c)| c)
+}
+
+/// A placeholder for an expression that already has a diagnostic.
+pub(crate) fn error_expr(span: Span) -> TExpr {
+    TExpr {
+        kind: super::ir::Expr::Unit,
+        ty: Ty::Error,
+        span,
+    }
+}

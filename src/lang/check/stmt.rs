@@ -1,0 +1,688 @@
+//! Checking statements and blocks.
+
+use rhai::{ASTFlags, Expr as RExpr, Stmt as RStmt};
+
+use super::{error_expr, unify, Checker, FnCx};
+use crate::lang::diagnostic::{Code, Diagnostic};
+use crate::lang::ir::{BinOp, Block, Expr, Place, Stmt, TExpr};
+use crate::lang::source::Span;
+use crate::lang::types::Ty;
+
+/// A checked block with its type and whether it always returns.
+pub(super) struct Checked {
+    pub block: Block,
+    pub ty: Ty,
+    pub diverges: bool,
+}
+
+impl<'a> Checker<'a> {
+    /// Check a block. `is_value` says whether its tail is the value of a
+    /// function body (so an `if` there yields the result).
+    pub(super) fn block(&mut self, cx: &mut FnCx, stmts: &[&'a RStmt], is_value: bool) -> Checked {
+        cx.scopes.push(Vec::new());
+        let mut block = Block::default();
+        let last = stmts.iter().rposition(|s| !matches!(s, RStmt::Noop(_)));
+        for (i, s) in stmts.iter().enumerate() {
+            if Some(i) == last && is_value_statement(s) {
+                block.tail = Some(self.tail(cx, s));
+            } else {
+                self.stmt(cx, s, &mut block.stmts);
+            }
+        }
+        cx.scopes.pop();
+        let _ = is_value;
+        let diverges = diverges(&block);
+        let ty = block.tail.as_ref().map_or(Ty::Unit, |t| t.ty);
+        Checked {
+            block,
+            ty,
+            diverges,
+        }
+    }
+
+    fn tail(&mut self, cx: &mut FnCx, s: &'a RStmt) -> TExpr {
+        match s {
+            RStmt::If(fc, pos) => self.if_expr(cx, fc, self.span(*pos), IfUse::Tail),
+            RStmt::FnCall(fc, pos) => self.call(cx, fc, *pos, None),
+            RStmt::Expr(e) => self.expr(cx, e),
+            RStmt::Block(b) => self.block_expr(cx, b),
+            _ => unreachable!("is_value_statement admits only these"),
+        }
+    }
+
+    pub(super) fn block_expr(&mut self, cx: &mut FnCx, b: &'a rhai::StmtBlock) -> TExpr {
+        let stmts: Vec<&RStmt> = b.statements().iter().collect();
+        let span = self.span(b.position());
+        let checked = self.block(cx, &stmts, false);
+        TExpr {
+            ty: checked.ty,
+            kind: Expr::Block(Box::new(checked.block)),
+            span,
+        }
+    }
+
+    /// `if` as an expression. In a tail position an `if` whose branches
+    /// disagree and one of which yields `()` is a statement, as in Rhai.
+    pub(super) fn if_expr(
+        &mut self,
+        cx: &mut FnCx,
+        fc: &'a rhai::FlowControl,
+        span: Span,
+        use_: IfUse,
+    ) -> TExpr {
+        let cond = self.condition(cx, &fc.expr);
+        let then_stmts: Vec<&RStmt> = fc.body.statements().iter().collect();
+        let else_stmts: Vec<&RStmt> = fc.branch.statements().iter().collect();
+        let mut then = self.block(cx, &then_stmts, false);
+        let mut els = self.block(cx, &else_stmts, false);
+        let ty = if then.diverges {
+            els.ty
+        } else if els.diverges {
+            then.ty
+        } else {
+            match unify(then.ty, els.ty) {
+                Some(t) => t,
+                None if use_ == IfUse::Statement => Ty::Unit,
+                None if use_ == IfUse::Tail && (then.ty == Ty::Unit || els.ty == Ty::Unit) => {
+                    Ty::Unit
+                }
+                None => {
+                    let d = if else_stmts.is_empty() {
+                        Diagnostic::error(
+                            Code::TypeMismatch,
+                            span,
+                            format!(
+                                "this `if` has no `else`, so it yields `()` when false, not `{}`",
+                                then.ty
+                            ),
+                        )
+                        .with_label("`if` without `else` used as a value")
+                        .with_help("add an `else` branch with a value of the same type")
+                    } else {
+                        Diagnostic::error(
+                            Code::TypeMismatch,
+                            span,
+                            format!(
+                                "`if` branches have different types: `{}` and `{}`",
+                                then.ty, els.ty
+                            ),
+                        )
+                        .with_label("branches disagree")
+                    };
+                    self.error(d);
+                    Ty::Error
+                }
+            }
+        };
+        if ty == Ty::Float {
+            coerce_tail(&mut then.block);
+            coerce_tail(&mut els.block);
+        }
+        TExpr {
+            kind: Expr::If(Box::new(cond), Box::new(then.block), Box::new(els.block)),
+            ty,
+            span,
+        }
+    }
+
+    pub(super) fn condition(&mut self, cx: &mut FnCx, e: &'a RExpr) -> TExpr {
+        let cond = self.expr(cx, e);
+        if cond.ty != Ty::Bool && cond.ty != Ty::Error {
+            self.error(
+                Diagnostic::error(
+                    Code::TypeMismatch,
+                    cond.span,
+                    format!("a condition must be `bool`, not `{}`", cond.ty),
+                )
+                .with_label("not a bool")
+                .with_help("compare explicitly, e.g. `x > 0.0`"),
+            );
+        }
+        cond
+    }
+
+    fn stmt(&mut self, cx: &mut FnCx, s: &'a RStmt, out: &mut Vec<Stmt>) {
+        match s {
+            RStmt::Noop(_) => {}
+            RStmt::Var(x, flags, pos) => self.let_stmt(
+                cx,
+                &x.0,
+                &x.1,
+                flags.intersects(ASTFlags::CONSTANT),
+                *pos,
+                out,
+            ),
+            RStmt::Assignment(x) => self.assign(cx, &x.0, &x.1, out),
+            RStmt::FnCall(fc, pos) => {
+                let e = self.call(cx, fc, *pos, None);
+                out.push(Stmt::Expr(e));
+            }
+            RStmt::Expr(e) => {
+                let e = self.expr(cx, e);
+                out.push(Stmt::Expr(e));
+            }
+            RStmt::Block(b) => {
+                let e = self.block_expr(cx, b);
+                out.push(Stmt::Expr(e));
+            }
+            RStmt::If(fc, pos) => {
+                let e = self.if_expr(cx, fc, self.span(*pos), IfUse::Statement);
+                out.push(Stmt::Expr(e));
+            }
+            RStmt::For(x, pos) => self.for_stmt(cx, &x.0, x.1.as_ref(), &x.2, self.span(*pos), out),
+            RStmt::While(fc, pos) | RStmt::Do(fc, _, pos) => {
+                let word = if matches!(s, RStmt::Do(..)) {
+                    "do"
+                } else if matches!(fc.expr, RExpr::Unit(_)) {
+                    "loop"
+                } else {
+                    "while"
+                };
+                self.error(
+                    Diagnostic::error(Code::UnboundedLoop, self.span(*pos), format!("`{word}` loops are not allowed"))
+                        .with_label("may run forever")
+                        .with_help("use `for i in 0..N { ... }` with a constant N; a controller is called again every step, so state machines need no loop"),
+                );
+            }
+            RStmt::BreakLoop(value, flags, pos) => {
+                let span = self.span(*pos);
+                if cx.loop_depth == 0 {
+                    self.error(
+                        Diagnostic::error(
+                            Code::Unsupported,
+                            span,
+                            "`break`/`continue` outside a loop",
+                        )
+                        .with_label("not in a `for` loop"),
+                    );
+                } else if value.is_some() {
+                    self.error(
+                        Diagnostic::error(
+                            Code::Unsupported,
+                            span,
+                            "`break` with a value is not supported",
+                        )
+                        .with_label("break value"),
+                    );
+                } else if flags.intersects(ASTFlags::BREAK) {
+                    out.push(Stmt::Break);
+                } else {
+                    out.push(Stmt::Continue);
+                }
+            }
+            RStmt::Return(value, flags, pos) => {
+                let span = self.span(*pos);
+                if flags.intersects(ASTFlags::BREAK) {
+                    self.error(
+                        Diagnostic::error(Code::Unsupported, span, "`throw` is not supported")
+                            .with_label("exceptions do not exist in lingo")
+                            .with_help("return a safe action instead"),
+                    );
+                    return;
+                }
+                let e = match value {
+                    Some(v) => self.expr(cx, v),
+                    None => TExpr {
+                        kind: Expr::Unit,
+                        ty: Ty::Unit,
+                        span,
+                    },
+                };
+                cx.returns.push((e.ty, e.span));
+                out.push(Stmt::Return(e));
+            }
+            RStmt::Switch(_, pos) => self.error(
+                Diagnostic::error(
+                    Code::Unsupported,
+                    self.span(*pos),
+                    "`switch` is not supported",
+                )
+                .with_label("switch")
+                .with_help("write an `if` / `else if` chain"),
+            ),
+            RStmt::TryCatch(_, pos) => self.error(
+                Diagnostic::error(
+                    Code::Unsupported,
+                    self.span(*pos),
+                    "`try`/`catch` is not supported",
+                )
+                .with_label("exceptions do not exist in lingo"),
+            ),
+            #[allow(unreachable_patterns)]
+            _ => self.error(
+                Diagnostic::error(
+                    Code::Closure,
+                    self.span(s.position()),
+                    "closures are not part of lingo",
+                )
+                .with_label("captured variables"),
+            ),
+        }
+    }
+
+    fn let_stmt(
+        &mut self,
+        cx: &mut FnCx,
+        ident: &rhai::Ident,
+        init: &'a RExpr,
+        constant: bool,
+        pos: rhai::Position,
+        out: &mut Vec<Stmt>,
+    ) {
+        let name_span = self.span(ident.pos);
+        let _ = pos;
+        let declared_with_value = self.src.text()[name_span.end.min(self.src.text().len())..]
+            .trim_start()
+            .starts_with('=');
+        if matches!(init, RExpr::Unit(_)) && !declared_with_value {
+            self.error(
+                Diagnostic::error(
+                    Code::Uninitialised,
+                    name_span,
+                    format!("`{}` is declared without a value", ident.name),
+                )
+                .with_label("no initial value")
+                .with_help(format!(
+                    "write `let {} = 0.0;` (or the value it starts with)",
+                    ident.name
+                )),
+            );
+            cx.declare(&ident.name, Ty::Error, true);
+            return;
+        }
+        let value = self.expr(cx, init);
+        let ty = match value.ty {
+            Ty::Unit => {
+                self.error(
+                    Diagnostic::error(
+                        Code::TypeMismatch,
+                        value.span,
+                        format!("`{}` would hold `()`, which is not a value", ident.name),
+                    )
+                    .with_label("yields ()")
+                    .with_help("only numbers, bools and vectors can be stored"),
+                );
+                Ty::Error
+            }
+            Ty::Name(_) => {
+                self.error(
+                    Diagnostic::error(
+                        Code::StringValue,
+                        value.span,
+                        "names cannot be stored in variables",
+                    )
+                    .with_label("a name")
+                    .with_help("pass the name directly where it is used"),
+                );
+                Ty::Error
+            }
+            t => t,
+        };
+        let folded = if constant {
+            self.const_int(cx, &value)
+        } else {
+            None
+        };
+        let is_int_literal = matches!(value.kind, Expr::Int(_));
+        let span = value.span;
+        let id = cx.declare(&ident.name, ty, !constant);
+        if let Some(v) = folded {
+            cx.consts.insert(id, v);
+        }
+        if is_int_literal {
+            cx.int_inits.insert(id, span);
+        }
+        out.push(Stmt::Let(id, value));
+    }
+
+    fn assign(
+        &mut self,
+        cx: &mut FnCx,
+        op: &rhai::OpAssignment,
+        be: &'a rhai::BinaryExpr,
+        out: &mut Vec<Stmt>,
+    ) {
+        let Some((place, place_ty, place_span)) = self.place(cx, &be.lhs) else {
+            let _ = self.expr(cx, &be.rhs);
+            return;
+        };
+        let local = &cx.locals[place.local().0 as usize];
+        if !local.mutable {
+            let name = local.name.clone();
+            self.error(
+                Diagnostic::error(
+                    Code::AssignToConstant,
+                    place_span,
+                    format!("cannot assign to `{name}`"),
+                )
+                .with_label("a constant or loop variable")
+                .with_help(format!(
+                    "declare `{name}` with `let` to change it, or use a new variable"
+                )),
+            );
+            return;
+        }
+        let rhs = self.expr(cx, &be.rhs);
+        let bin = op
+            .get_op_assignment_info()
+            .and_then(|(.., op_syntax)| BinOp::from_symbol(op_syntax));
+        let (result_ty, value) = match bin {
+            Some(b) => {
+                let lhs_probe = TExpr {
+                    kind: Expr::Unit,
+                    ty: place_ty,
+                    span: place_span,
+                };
+                let (ty, _, r) = self.binary_types(b, lhs_probe, rhs, place_span);
+                (ty, r)
+            }
+            None => (rhs.ty, rhs),
+        };
+        if result_ty == Ty::Error || place_ty == Ty::Error {
+            return;
+        }
+        if !result_ty.coerces_to(place_ty) {
+            let name = cx.locals[place.local().0 as usize].name.clone();
+            let mut d = Diagnostic::error(
+                Code::TypeMismatch,
+                value.span,
+                format!("`{name}` is `{place_ty}`, but this assigns a `{result_ty}`"),
+            )
+            .with_label(format!("`{result_ty}` here"))
+            .with_secondary(place_span, format!("`{place_ty}`"));
+            if place_ty == Ty::Int && result_ty == Ty::Float {
+                if let Some(&init) = cx.int_inits.get(&place.local()) {
+                    let literal = self.src.slice(init).to_string();
+                    d = d
+                        .with_help(format!(
+                            "`let {name} = {literal}` makes `{name}` an int; start it as a float"
+                        ))
+                        .with_fix(format!("write `{literal}.0`"), init, format!("{literal}.0"));
+                }
+            }
+            self.error(d);
+            return;
+        }
+        let value = if bin.is_none() && place_ty == Ty::Float {
+            to_float(value)
+        } else {
+            value
+        };
+        out.push(Stmt::Assign(place, bin, value));
+    }
+
+    fn for_stmt(
+        &mut self,
+        cx: &mut FnCx,
+        var: &rhai::Ident,
+        counter: Option<&rhai::Ident>,
+        fc: &'a rhai::FlowControl,
+        span: Span,
+        out: &mut Vec<Stmt>,
+    ) {
+        if let Some(c) = counter {
+            self.error(
+                Diagnostic::error(
+                    Code::Unsupported,
+                    self.span(c.pos),
+                    "`for (x, i) in ...` is not supported",
+                )
+                .with_label("counter variable")
+                .with_help("write `for i in 0..N` and index with `v[i]`"),
+            );
+            return;
+        }
+        let range = match &fc.expr {
+            RExpr::FnCall(call, _)
+                if call.args.len() == 2 && (call.name == ".." || call.name == "..=") =>
+            {
+                let a = self.expr(cx, &call.args[0]);
+                let b = self.expr(cx, &call.args[1]);
+                match (self.const_int(cx, &a), self.const_int(cx, &b)) {
+                    (Some(s), Some(e)) => Some((
+                        s,
+                        if call.name == "..=" {
+                            e.saturating_add(1)
+                        } else {
+                            e
+                        },
+                    )),
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        let Some((start, end)) = range else {
+            let range_span = self.span(fc.expr.start_position());
+            self.error(
+                Diagnostic::error(
+                    Code::NonConstantRange,
+                    range_span,
+                    "`for` loops must run over a constant range",
+                )
+                .with_label("not a constant range")
+                .with_help("write `for i in 0..N` where N is a literal or a `const`")
+                .with_secondary(span, "in this loop"),
+            );
+            return;
+        };
+        cx.scopes.push(Vec::new());
+        let id = cx.declare(&var.name, Ty::Int, false);
+        cx.loop_depth += 1;
+        let stmts: Vec<&RStmt> = fc.body.statements().iter().collect();
+        let body = self.block(cx, &stmts, false);
+        cx.loop_depth -= 1;
+        cx.scopes.pop();
+        out.push(Stmt::For {
+            var: id,
+            start,
+            end: end.max(start),
+            body: body.block,
+        });
+    }
+
+    /// Resolve an assignment target.
+    fn place(&mut self, cx: &mut FnCx, lhs: &'a RExpr) -> Option<(Place, Ty, Span)> {
+        let unsupported = |this: &mut Self, span: Span| {
+            this.error(
+                Diagnostic::error(Code::Unsupported, span, "cannot assign to this")
+                    .with_label("assignment target")
+                    .with_help("assign to a variable, `v[i]`, or `v.x` / `v.xyz`"),
+            );
+            None
+        };
+        let var = |this: &mut Self,
+                   cx: &mut FnCx,
+                   e: &RExpr|
+         -> Option<(crate::lang::ir::LocalId, Span)> {
+            match e {
+                RExpr::Variable(v, _, pos) => {
+                    let span = this.span(*pos);
+                    match cx.lookup(&v.1) {
+                        Some(id) => Some((id, span)),
+                        None => {
+                            let _ = this.variable(cx, &v.1, span);
+                            None
+                        }
+                    }
+                }
+                _ => None,
+            }
+        };
+        match lhs {
+            RExpr::Variable(_, _, pos) => {
+                let span = self.span(*pos);
+                let (id, span) = var(self, cx, lhs).or_else(|| {
+                    let _ = span;
+                    None
+                })?;
+                Some((Place::Local(id), cx.locals[id.0 as usize].ty, span))
+            }
+            RExpr::Index(x, flags, pos) if flags.intersects(ASTFlags::BREAK) => {
+                let span = self.span(*pos);
+                let Some((id, vspan)) = var(self, cx, &x.lhs) else {
+                    return if matches!(x.lhs, RExpr::Variable(..)) {
+                        None
+                    } else {
+                        unsupported(self, span)
+                    };
+                };
+                let base_ty = cx.locals[id.0 as usize].ty;
+                let index = self.expr(cx, &x.rhs);
+                let base = TExpr {
+                    kind: Expr::Local(id),
+                    ty: base_ty,
+                    span: vspan,
+                };
+                let checked = self.index(cx, base, index, span);
+                match checked.kind {
+                    Expr::Index(_, i) => Some((Place::Index(id, *i), Ty::Float, vspan.to(span))),
+                    _ => None,
+                }
+            }
+            RExpr::Dot(x, _, _) => {
+                let RExpr::Property(p, ppos) = &x.rhs else {
+                    return unsupported(self, self.span(x.rhs.start_position()));
+                };
+                let Some((id, vspan)) = var(self, cx, &x.lhs) else {
+                    return if matches!(x.lhs, RExpr::Variable(..)) {
+                        None
+                    } else {
+                        unsupported(self, vspan_or(self, &x.lhs))
+                    };
+                };
+                let base_ty = cx.locals[id.0 as usize].ty;
+                let pspan = self.span(*ppos);
+                let base = TExpr {
+                    kind: Expr::Local(id),
+                    ty: base_ty,
+                    span: vspan,
+                };
+                let checked = self.property(base, &p.2, pspan);
+                match checked.kind {
+                    Expr::Swizzle { start, len, .. } => {
+                        Some((Place::Swizzle(id, start, len), checked.ty, vspan.to(pspan)))
+                    }
+                    _ => None,
+                }
+            }
+            other => unsupported(self, self.span(other.start_position())),
+        }
+    }
+
+    /// The value of an integer expression made of literals and `const`s.
+    pub(super) fn const_int(&self, cx: &FnCx, e: &TExpr) -> Option<i64> {
+        match &e.kind {
+            Expr::Int(i) => Some(*i),
+            Expr::Local(id) => cx.consts.get(id).copied(),
+            Expr::Neg(x) => self.const_int(cx, x)?.checked_neg(),
+            Expr::Binary(op, a, b) if e.ty == Ty::Int => {
+                let (a, b) = (self.const_int(cx, a)?, self.const_int(cx, b)?);
+                match op {
+                    BinOp::Add => a.checked_add(b),
+                    BinOp::Sub => a.checked_sub(b),
+                    BinOp::Mul => a.checked_mul(b),
+                    BinOp::Div => a.checked_div(b),
+                    _ => None,
+                }
+            }
+            _ => None,
+        }
+    }
+}
+
+fn vspan_or(c: &Checker<'_>, e: &RExpr) -> Span {
+    c.span(e.start_position())
+}
+
+/// How an `if` expression's value is used.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum IfUse {
+    /// As a statement: the value is dropped.
+    Statement,
+    /// As a block's last statement.
+    Tail,
+    /// Inside an expression.
+    Value,
+}
+
+fn is_value_statement(s: &RStmt) -> bool {
+    matches!(
+        s,
+        RStmt::Expr(_) | RStmt::FnCall(..) | RStmt::If(..) | RStmt::Block(_)
+    )
+}
+
+/// Whether every path through the block ends in `return`.
+pub(super) fn diverges(b: &Block) -> bool {
+    b.stmts.iter().any(|s| match s {
+        Stmt::Return(_) => true,
+        Stmt::Expr(e) => expr_diverges(e),
+        _ => false,
+    }) || b.tail.as_ref().is_some_and(expr_diverges)
+}
+
+fn expr_diverges(e: &TExpr) -> bool {
+    match &e.kind {
+        Expr::If(_, t, f) => diverges(t) && diverges(f),
+        Expr::Block(b) => diverges(b),
+        _ => false,
+    }
+}
+
+/// Wrap an integer expression so it yields a float.
+pub(super) fn to_float(e: TExpr) -> TExpr {
+    if e.ty == Ty::Int {
+        let span = e.span;
+        TExpr {
+            kind: Expr::ToFloat(Box::new(e)),
+            ty: Ty::Float,
+            span,
+        }
+    } else {
+        e
+    }
+}
+
+fn coerce_tail(b: &mut Block) {
+    if let Some(t) = b.tail.take() {
+        b.tail = Some(to_float(t));
+    }
+}
+
+/// After a function's return type is known, make every `return` and the
+/// tail yield exactly that type.
+pub(super) fn coerce_returns(b: &mut Block, ret: Ty) {
+    if ret != Ty::Float {
+        return;
+    }
+    coerce_return_stmts(b);
+    if b.tail.as_ref().is_some_and(|t| t.ty == Ty::Int) {
+        coerce_tail(b);
+    }
+}
+
+fn coerce_return_stmts(b: &mut Block) {
+    for s in &mut b.stmts {
+        match s {
+            Stmt::Return(e) => *e = to_float(std::mem::replace(e, error_expr(Span::point(0)))),
+            Stmt::For { body, .. } => coerce_return_stmts(body),
+            Stmt::Expr(e) | Stmt::Let(_, e) | Stmt::Assign(_, _, e) => coerce_nested(e),
+            _ => {}
+        }
+    }
+    if let Some(t) = &mut b.tail {
+        coerce_nested(t);
+    }
+}
+
+fn coerce_nested(e: &mut TExpr) {
+    match &mut e.kind {
+        Expr::If(_, t, f) => {
+            coerce_return_stmts(t);
+            coerce_return_stmts(f);
+        }
+        Expr::Block(b) => coerce_return_stmts(b),
+        _ => {}
+    }
+}

@@ -1,0 +1,242 @@
+//! The closure compiler: typed IR in, a tree of Rust closures over a flat
+//! slot frame out.
+//!
+//! Why it is fast: every local and temporary has a fixed slot, allocated
+//! at compile time (no recursion means no function is active twice), so a
+//! call touches no heap and no `Dynamic`. Scalar expressions compile to
+//! [`scalar::CF`] — a constant, a slot or a closure — so leaves cost no
+//! call and each operator specialises on its operands' shapes. Vector
+//! results go to temporaries; reading a vector variable costs nothing.
+//! Errors (integer overflow, a bad dynamic index, a failing host call) set
+//! a flag in the frame instead of unwinding, so the hot path carries no
+//! `Result`.
+
+mod scalar;
+mod stmt;
+mod vector;
+
+use std::fmt;
+
+use super::ir::{Program, TExpr};
+use super::schema::Schema;
+use super::source::Span;
+use super::types::Ty;
+
+pub use stmt::Flow;
+
+/// A value passed to a reward-API call, as recorded.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum ArgValue {
+    /// A number.
+    Float(f64),
+    /// An integer.
+    Int(i64),
+    /// A boolean.
+    Bool(bool),
+    /// A vector.
+    Vec(Vec<f64>),
+    /// An entity name.
+    Name(String),
+    /// `()`: not set.
+    Unset,
+}
+
+/// One executed call of a setter, reset or plan function.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordedCall {
+    /// Index of the function in the schema.
+    pub function: usize,
+    /// Every argument, defaults filled in.
+    pub args: Vec<ArgValue>,
+}
+
+/// Why a compiled program failed while running.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExecError {
+    /// Integer arithmetic overflowed (Rhai reports the same).
+    #[error("integer overflow in `{op}`")]
+    Overflow {
+        /// Operator.
+        op: &'static str,
+        /// Where.
+        span: Span,
+    },
+    /// Integer division or remainder by zero.
+    #[error("integer division by zero")]
+    DivisionByZero {
+        /// Where.
+        span: Span,
+    },
+    /// An integer raised to a negative power.
+    #[error("integer raised to a negative power")]
+    NegativePower {
+        /// Where.
+        span: Span,
+    },
+    /// A computed index outside the vector.
+    #[error("index {index} out of range for a vector of {len}")]
+    IndexOutOfRange {
+        /// The index.
+        index: i64,
+        /// The vector's dimension.
+        len: usize,
+        /// Where.
+        span: Span,
+    },
+    /// A host primitive reported an error.
+    #[error("host function `{name}` failed: {message}")]
+    Host {
+        /// Function.
+        name: String,
+        /// Its message.
+        message: String,
+        /// Where.
+        span: Span,
+    },
+}
+
+impl ExecError {
+    /// Where in the program the error happened.
+    pub fn span(&self) -> Span {
+        match self {
+            ExecError::Overflow { span, .. }
+            | ExecError::DivisionByZero { span }
+            | ExecError::NegativePower { span }
+            | ExecError::IndexOutOfRange { span, .. }
+            | ExecError::Host { span, .. } => *span,
+        }
+    }
+}
+
+/// Why a checked program could not be compiled.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CompileError {
+    /// The program calls a host primitive with no implementation bound.
+    #[error("host function `{0}` is declared by the schema but has no implementation bound (Schema::bind_host)")]
+    UnboundHost(String),
+    /// A construct the compiler does not handle.
+    #[error("{what} is not supported by the compiler")]
+    Unsupported {
+        /// What.
+        what: String,
+        /// Where.
+        span: Span,
+    },
+}
+
+/// The mutable state of one execution: every slot of every function.
+#[derive(Clone)]
+pub struct Frame {
+    pub(crate) f: Box<[f64]>,
+    pub(crate) i: Box<[i64]>,
+    pub(crate) err: Option<ExecError>,
+    pub(crate) calls: Vec<RecordedCall>,
+}
+
+impl Frame {
+    pub(crate) fn fail(&mut self, e: ExecError) {
+        if self.err.is_none() {
+            self.err = Some(e);
+        }
+    }
+}
+
+impl fmt::Debug for Frame {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Frame")
+            .field("floats", &self.f.len())
+            .field("ints", &self.i.len())
+            .finish()
+    }
+}
+
+/// Where a value of some type lives in the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Slot {
+    /// Float slots starting here (1 for a float, n for a vector).
+    F(usize),
+    /// One integer slot (ints, bools).
+    I(usize),
+    /// No storage (`()`, names).
+    None,
+}
+
+/// A compiled program: code shared between threads, plus the initial frame.
+pub struct Compiled {
+    pub(crate) entry: stmt::S,
+    /// Slots of the entry's parameters, in order.
+    pub(crate) params: Vec<(Slot, Ty)>,
+    /// Slot of the entry's result.
+    pub(crate) ret: (Slot, Ty),
+    pub(crate) frame: Frame,
+}
+
+impl fmt::Debug for Compiled {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Compiled")
+            .field("params", &self.params)
+            .field("ret", &self.ret)
+            .field("frame", &self.frame)
+            .finish()
+    }
+}
+
+impl Compiled {
+    /// A fresh frame for one thread of execution.
+    pub fn new_frame(&self) -> Frame {
+        self.frame.clone()
+    }
+
+    /// Run the entry once on `frame`, whose parameter slots the caller has
+    /// filled. The result is in the return slot.
+    #[inline]
+    pub fn run(&self, frame: &mut Frame) -> Result<(), ExecError> {
+        frame.err = None;
+        (self.entry)(frame);
+        match frame.err.take() {
+            None => Ok(()),
+            Some(e) => Err(e),
+        }
+    }
+
+    /// Entry parameter slots and types.
+    pub(crate) fn params(&self) -> &[(Slot, Ty)] {
+        &self.params
+    }
+}
+
+/// Compile a checked program.
+pub fn compile(program: &Program, schema: &Schema) -> Result<Compiled, CompileError> {
+    let mut c = stmt::Compiler::new(program, schema);
+    c.layout();
+    let entry = c.function_body(program.entry)?;
+    let entry_fn = &program.functions[program.entry];
+    let params = entry_fn
+        .params
+        .iter()
+        .map(|l| {
+            (
+                c.local_slot(program.entry, *l),
+                entry_fn.locals[l.0 as usize].ty,
+            )
+        })
+        .collect();
+    let ret = (c.ret_slot(program.entry), entry_fn.ret);
+    let frame = c.into_frame();
+    Ok(Compiled {
+        entry,
+        params,
+        ret,
+        frame,
+    })
+}
+
+pub(crate) fn unsupported(what: &str, e: &TExpr) -> CompileError {
+    CompileError::Unsupported {
+        what: what.into(),
+        span: e.span,
+    }
+}

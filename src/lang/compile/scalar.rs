@@ -1,0 +1,212 @@
+//! Scalar code: floats, integers and booleans.
+//!
+//! A compiled scalar is a constant, a slot or a closure. Operators match
+//! on both operands' shapes and build one closure for the pair, so
+//! `a - b` over two variables is a single call that reads two slots.
+
+use super::{ExecError, Frame};
+use crate::lang::ir::BinOp;
+use crate::lang::source::Span;
+
+/// Compiled float-valued code.
+pub(crate) type F = Box<dyn Fn(&mut Frame) -> f64 + Send + Sync>;
+/// Compiled int-valued code.
+pub(crate) type I = Box<dyn Fn(&mut Frame) -> i64 + Send + Sync>;
+/// Compiled bool-valued code.
+pub(crate) type B = Box<dyn Fn(&mut Frame) -> bool + Send + Sync>;
+
+/// A compiled float expression.
+pub(crate) enum CF {
+    Const(f64),
+    Slot(usize),
+    Code(F),
+}
+
+/// A compiled int expression.
+pub(crate) enum CI {
+    Const(i64),
+    Slot(usize),
+    Code(I),
+}
+
+/// A compiled bool expression.
+pub(crate) enum CB {
+    Const(bool),
+    Code(B),
+}
+
+impl CF {
+    pub fn code(self) -> F {
+        match self {
+            CF::Const(c) => Box::new(move |_| c),
+            CF::Slot(s) => Box::new(move |f| f.f[s]),
+            CF::Code(c) => c,
+        }
+    }
+
+    pub fn map(self, op: fn(f64) -> f64) -> CF {
+        match self {
+            CF::Const(c) => CF::Const(op(c)),
+            CF::Slot(s) => CF::Code(Box::new(move |f| op(f.f[s]))),
+            CF::Code(c) => CF::Code(Box::new(move |f| op(c(f)))),
+        }
+    }
+}
+
+impl CI {
+    pub fn code(self) -> I {
+        match self {
+            CI::Const(c) => Box::new(move |_| c),
+            CI::Slot(s) => Box::new(move |f| f.i[s]),
+            CI::Code(c) => c,
+        }
+    }
+
+    pub fn to_float(self) -> CF {
+        match self {
+            CI::Const(c) => CF::Const(c as f64),
+            CI::Slot(s) => CF::Code(Box::new(move |f| f.i[s] as f64)),
+            CI::Code(c) => CF::Code(Box::new(move |f| c(f) as f64)),
+        }
+    }
+}
+
+impl CB {
+    pub fn code(self) -> B {
+        match self {
+            CB::Const(c) => Box::new(move |_| c),
+            CB::Code(c) => c,
+        }
+    }
+}
+
+/// Build `$out` from two `CF` operands and a body over `$x`, `$y`,
+/// specialised on the nine combinations of operand shapes.
+macro_rules! specialise {
+    ($out:ident, $a:expr, $b:expr, |$x:ident, $y:ident| $body:expr) => {
+        match ($a, $b) {
+            (CF::Const($x), CF::Const($y)) => $out::Const($body),
+            (CF::Slot(i), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+                let ($x, $y) = (f.f[i], f.f[j]);
+                $body
+            })),
+            (CF::Slot(i), CF::Const($y)) => $out::Code(Box::new(move |f| {
+                let $x = f.f[i];
+                $body
+            })),
+            (CF::Const($x), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+                let $y = f.f[j];
+                $body
+            })),
+            (CF::Code(a), CF::Const($y)) => $out::Code(Box::new(move |f| {
+                let $x = a(f);
+                $body
+            })),
+            (CF::Const($x), CF::Code(b)) => $out::Code(Box::new(move |f| {
+                let $y = b(f);
+                $body
+            })),
+            (CF::Code(a), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+                let $x = a(f);
+                let $y = f.f[j];
+                $body
+            })),
+            (CF::Slot(i), CF::Code(b)) => $out::Code(Box::new(move |f| {
+                let $x = f.f[i];
+                let $y = b(f);
+                $body
+            })),
+            (CF::Code(a), CF::Code(b)) => $out::Code(Box::new(move |f| {
+                let $x = a(f);
+                let $y = b(f);
+                $body
+            })),
+        }
+    };
+}
+pub(crate) use specialise;
+
+/// `a op b` on floats.
+pub(crate) fn float_arith(op: BinOp, a: CF, b: CF) -> CF {
+    match op {
+        BinOp::Add => specialise!(CF, a, b, |x, y| x + y),
+        BinOp::Sub => specialise!(CF, a, b, |x, y| x - y),
+        BinOp::Mul => specialise!(CF, a, b, |x, y| x * y),
+        BinOp::Div => specialise!(CF, a, b, |x, y| x / y),
+        BinOp::Rem => specialise!(CF, a, b, |x, y| x % y),
+        BinOp::Pow => specialise!(CF, a, b, |x, y| x.powf(y)),
+        _ => unreachable!("comparisons go through float_compare"),
+    }
+}
+
+/// `a op b` comparing floats.
+pub(crate) fn float_compare(op: BinOp, a: CF, b: CF) -> CB {
+    match op {
+        BinOp::Lt => specialise!(CB, a, b, |x, y| x < y),
+        BinOp::Le => specialise!(CB, a, b, |x, y| x <= y),
+        BinOp::Gt => specialise!(CB, a, b, |x, y| x > y),
+        BinOp::Ge => specialise!(CB, a, b, |x, y| x >= y),
+        BinOp::Eq => specialise!(CB, a, b, |x, y| x == y),
+        BinOp::Ne => specialise!(CB, a, b, |x, y| x != y),
+        _ => unreachable!("arithmetic goes through float_arith"),
+    }
+}
+
+/// Integer arithmetic, checked as Rhai checks it.
+pub(crate) fn int_arith(op: BinOp, a: CI, b: CI, span: Span) -> CI {
+    if let (CI::Const(x), CI::Const(y)) = (&a, &b) {
+        if let Ok(v) = int_op(op, *x, *y, span) {
+            return CI::Const(v);
+        }
+    }
+    let (a, b) = (a.code(), b.code());
+    CI::Code(Box::new(move |f| {
+        let (x, y) = (a(f), b(f));
+        match int_op(op, x, y, span) {
+            Ok(v) => v,
+            Err(e) => {
+                f.fail(e);
+                0
+            }
+        }
+    }))
+}
+
+/// One checked integer operation.
+pub(crate) fn int_op(op: BinOp, x: i64, y: i64, span: Span) -> Result<i64, ExecError> {
+    let overflow = |op| ExecError::Overflow { op, span };
+    match op {
+        BinOp::Add => x.checked_add(y).ok_or(overflow("+")),
+        BinOp::Sub => x.checked_sub(y).ok_or(overflow("-")),
+        BinOp::Mul => x.checked_mul(y).ok_or(overflow("*")),
+        BinOp::Div if y == 0 => Err(ExecError::DivisionByZero { span }),
+        BinOp::Div => x.checked_div(y).ok_or(overflow("/")),
+        BinOp::Rem if y == 0 => Err(ExecError::DivisionByZero { span }),
+        BinOp::Rem => x.checked_rem(y).ok_or(overflow("%")),
+        BinOp::Pow if y < 0 => Err(ExecError::NegativePower { span }),
+        BinOp::Pow => u32::try_from(y)
+            .ok()
+            .and_then(|y| x.checked_pow(y))
+            .ok_or(overflow("**")),
+        _ => unreachable!("comparisons go through int_compare"),
+    }
+}
+
+/// Integer comparison.
+pub(crate) fn int_compare(op: BinOp, a: CI, b: CI) -> CB {
+    let (a, b) = (a.code(), b.code());
+    macro_rules! cmp {
+        ($o:tt) => {
+            CB::Code(Box::new(move |f| a(f) $o b(f)))
+        };
+    }
+    match op {
+        BinOp::Lt => cmp!(<),
+        BinOp::Le => cmp!(<=),
+        BinOp::Gt => cmp!(>),
+        BinOp::Ge => cmp!(>=),
+        BinOp::Eq => cmp!(==),
+        BinOp::Ne => cmp!(!=),
+        _ => unreachable!(),
+    }
+}

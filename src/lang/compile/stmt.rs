@@ -1,0 +1,1051 @@
+//! The compiler proper: slot layout, expressions by type, statements,
+//! blocks and calls.
+
+use std::sync::Arc;
+
+use super::scalar::{float_arith, float_compare, int_arith, int_compare, CB, CF, CI};
+use super::vector::{self, Operand, CV, V};
+use super::{unsupported, ArgValue, CompileError, ExecError, Frame, RecordedCall, Slot};
+use crate::lang::builtins::{self, Builtin, UnaryFn};
+use crate::lang::ir::{BinOp, Block, Expr, LocalId, Place, Program, Stmt, TExpr};
+use crate::lang::schema::{FunctionKind, HostArg, Schema};
+use crate::lang::source::Span;
+use crate::lang::types::Ty;
+
+/// How a statement ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on with the next statement.
+    Normal,
+    /// Leave the innermost loop.
+    Break,
+    /// Next iteration.
+    Continue,
+    /// Leave the function.
+    Return,
+}
+
+/// Compiled statement code.
+pub(crate) type S = Arc<dyn Fn(&mut Frame) -> Flow + Send + Sync>;
+
+type R<T> = Result<T, CompileError>;
+
+fn s(f: impl Fn(&mut Frame) -> Flow + Send + Sync + 'static) -> S {
+    Arc::new(f)
+}
+
+pub(crate) struct Compiler<'p> {
+    program: &'p Program,
+    schema: &'p Schema,
+    locals: Vec<Vec<Slot>>,
+    rets: Vec<Slot>,
+    init_f: Vec<f64>,
+    ni: usize,
+    bodies: Vec<Option<S>>,
+}
+
+impl<'p> Compiler<'p> {
+    pub fn new(program: &'p Program, schema: &'p Schema) -> Self {
+        Self {
+            program,
+            schema,
+            locals: Vec::new(),
+            rets: Vec::new(),
+            init_f: Vec::new(),
+            ni: 0,
+            bodies: vec![None; program.functions.len()],
+        }
+    }
+
+    fn alloc_f(&mut self, n: usize) -> usize {
+        let at = self.init_f.len();
+        self.init_f.resize(at + n, 0.0);
+        at
+    }
+
+    fn alloc_i(&mut self) -> usize {
+        self.ni += 1;
+        self.ni - 1
+    }
+
+    fn alloc(&mut self, ty: Ty) -> Slot {
+        match ty {
+            Ty::Float => Slot::F(self.alloc_f(1)),
+            Ty::Vec(n) => Slot::F(self.alloc_f(n as usize)),
+            Ty::Int | Ty::Bool => Slot::I(self.alloc_i()),
+            Ty::Name(_) | Ty::Unit | Ty::Error => Slot::None,
+        }
+    }
+
+    /// Give every local and return value of every function its slots.
+    pub fn layout(&mut self) {
+        for f in &self.program.functions {
+            let slots: Vec<Slot> = f
+                .locals
+                .iter()
+                .map(|l| l.ty)
+                .collect::<Vec<_>>()
+                .into_iter()
+                .map(|t| self.alloc(t))
+                .collect();
+            self.locals.push(slots);
+            let r = self.alloc(f.ret);
+            self.rets.push(r);
+        }
+    }
+
+    pub fn local_slot(&self, f: usize, l: LocalId) -> Slot {
+        self.locals[f][l.0 as usize]
+    }
+
+    pub fn ret_slot(&self, f: usize) -> Slot {
+        self.rets[f]
+    }
+
+    pub fn into_frame(self) -> Frame {
+        Frame {
+            f: self.init_f.into_boxed_slice(),
+            i: vec![0; self.ni].into_boxed_slice(),
+            err: None,
+            calls: Vec::new(),
+        }
+    }
+
+    fn fslot(&self, fi: usize, l: LocalId) -> usize {
+        match self.locals[fi][l.0 as usize] {
+            Slot::F(s) => s,
+            _ => usize::MAX,
+        }
+    }
+
+    fn islot(&self, fi: usize, l: LocalId) -> usize {
+        match self.locals[fi][l.0 as usize] {
+            Slot::I(s) => s,
+            _ => usize::MAX,
+        }
+    }
+
+    /// The body of function `fi`, compiled once and shared by call sites.
+    pub fn function_body(&mut self, fi: usize) -> R<S> {
+        if let Some(b) = &self.bodies[fi] {
+            return Ok(b.clone());
+        }
+        let ret = self.rets[fi];
+        let program = self.program;
+        let body = self.body_block(fi, &program.functions[fi].body, ret)?;
+        self.bodies[fi] = Some(body.clone());
+        Ok(body)
+    }
+
+    /// A block whose tail is the function's result, written to `ret`.
+    fn body_block(&mut self, fi: usize, b: &Block, ret: Slot) -> R<S> {
+        let mut stmts = self.stmts(fi, &b.stmts)?;
+        if let Some(t) = &b.tail {
+            stmts.push(self.write_result(fi, t, ret)?);
+        }
+        Ok(sequence(stmts))
+    }
+
+    fn write_result(&mut self, fi: usize, t: &TExpr, ret: Slot) -> R<S> {
+        match &t.kind {
+            Expr::If(c, then, els)
+                if t.ty == self.program.functions[fi].ret || t.ty == Ty::Unit =>
+            {
+                let c = self.bool(fi, c)?.code();
+                let (a, b) = (
+                    self.body_block(fi, then, ret)?,
+                    self.body_block(fi, els, ret)?,
+                );
+                Ok(s(move |f| if c(f) { a(f) } else { b(f) }))
+            }
+            Expr::Block(inner) => self.body_block(fi, inner, ret),
+            _ if ret == Slot::None => self.effect(fi, t),
+            _ => {
+                let store = self.store(fi, t, ret)?;
+                Ok(s(move |f| {
+                    store(f);
+                    Flow::Normal
+                }))
+            }
+        }
+    }
+
+    fn stmts(&mut self, fi: usize, stmts: &[Stmt]) -> R<Vec<S>> {
+        stmts.iter().map(|st| self.stmt(fi, st)).collect()
+    }
+
+    fn block(&mut self, fi: usize, b: &Block) -> R<S> {
+        let mut stmts = self.stmts(fi, &b.stmts)?;
+        if let Some(t) = &b.tail {
+            stmts.push(self.effect(fi, t)?);
+        }
+        Ok(sequence(stmts))
+    }
+
+    fn stmt(&mut self, fi: usize, st: &Stmt) -> R<S> {
+        Ok(match st {
+            Stmt::Let(l, e) => {
+                let slot = self.local_slot(fi, *l);
+                let store = self.store(fi, e, slot)?;
+                s(move |f| {
+                    store(f);
+                    Flow::Normal
+                })
+            }
+            Stmt::Assign(place, op, e) => self.assign(fi, place, *op, e)?,
+            Stmt::Expr(e) => self.effect(fi, e)?,
+            Stmt::For {
+                var,
+                start,
+                end,
+                body,
+            } => {
+                let v = self.islot(fi, *var);
+                let body = self.block(fi, body)?;
+                let (start, end) = (*start, *end);
+                s(move |f| {
+                    for i in start..end {
+                        f.i[v] = i;
+                        match body(f) {
+                            Flow::Break => break,
+                            Flow::Return => return Flow::Return,
+                            Flow::Normal | Flow::Continue => {}
+                        }
+                    }
+                    Flow::Normal
+                })
+            }
+            Stmt::Break => s(|_| Flow::Break),
+            Stmt::Continue => s(|_| Flow::Continue),
+            Stmt::Return(e) => {
+                let ret = self.rets[fi];
+                if ret == Slot::None {
+                    let eff = self.effect(fi, e)?;
+                    s(move |f| {
+                        eff(f);
+                        Flow::Return
+                    })
+                } else {
+                    let store = self.store(fi, e, ret)?;
+                    s(move |f| {
+                        store(f);
+                        Flow::Return
+                    })
+                }
+            }
+        })
+    }
+
+    /// Code that evaluates `e` and writes it to `slot`.
+    fn store(&mut self, fi: usize, e: &TExpr, slot: Slot) -> R<V> {
+        Ok(match (e.ty, slot) {
+            (Ty::Float, Slot::F(d)) => match self.float(fi, e)? {
+                CF::Const(c) => Box::new(move |f| f.f[d] = c),
+                CF::Slot(j) => Box::new(move |f| f.f[d] = f.f[j]),
+                CF::Code(c) => Box::new(move |f| f.f[d] = c(f)),
+            },
+            (Ty::Vec(_), Slot::F(d)) => self.vector(fi, e)?.store(d),
+            (Ty::Int, Slot::I(d)) => {
+                let c = self.int(fi, e)?.code();
+                Box::new(move |f| f.i[d] = c(f))
+            }
+            (Ty::Bool, Slot::I(d)) => {
+                let c = self.bool(fi, e)?.code();
+                Box::new(move |f| f.i[d] = i64::from(c(f)))
+            }
+            _ => {
+                let eff = self.effect(fi, e)?;
+                Box::new(move |f| {
+                    eff(f);
+                })
+            }
+        })
+    }
+
+    fn assign(&mut self, fi: usize, place: &Place, op: Option<BinOp>, e: &TExpr) -> R<S> {
+        let func = &self.program.functions[fi];
+        let local = place.local();
+        let local_ty = func.locals[local.0 as usize].ty;
+        let whole = TExpr {
+            kind: Expr::Local(local),
+            ty: local_ty,
+            span: e.span,
+        };
+        // `x op= e` is `x = x op e`: build that expression and store it.
+        let (target, current): (Slot, TExpr) = match place {
+            Place::Local(_) => (self.local_slot(fi, local), whole),
+            Place::Swizzle(_, start, len) => {
+                let ty = if *len == 1 { Ty::Float } else { Ty::Vec(*len) };
+                let base = self.fslot(fi, local) + *start as usize;
+                (
+                    Slot::F(base),
+                    TExpr {
+                        kind: Expr::Swizzle {
+                            base: Box::new(whole),
+                            start: *start,
+                            len: *len,
+                        },
+                        ty,
+                        span: e.span,
+                    },
+                )
+            }
+            Place::Index(_, index) => return self.assign_index(fi, local, local_ty, index, op, e),
+        };
+        let value = match op {
+            None => e.clone(),
+            Some(op) => TExpr {
+                kind: Expr::Binary(op, Box::new(current), Box::new(e.clone())),
+                ty: target_ty(place, local_ty),
+                span: e.span,
+            },
+        };
+        let store = self.store_owned(fi, value, target)?;
+        Ok(s(move |f| {
+            store(f);
+            Flow::Normal
+        }))
+    }
+
+    fn store_owned(&mut self, fi: usize, e: TExpr, slot: Slot) -> R<V> {
+        self.store(fi, &e, slot)
+    }
+
+    fn assign_index(
+        &mut self,
+        fi: usize,
+        local: LocalId,
+        local_ty: Ty,
+        index: &TExpr,
+        op: Option<BinOp>,
+        e: &TExpr,
+    ) -> R<S> {
+        let n = local_ty.vec_dim().unwrap_or(0) as i64;
+        let base = self.fslot(fi, local);
+        let idx = self.int(fi, index)?.code();
+        let value = self.float(fi, e)?.code();
+        let span = index.span;
+        Ok(s(move |f| {
+            let i = idx(f);
+            let v = value(f);
+            let Some(k) = resolve_index(i, n) else {
+                f.fail(ExecError::IndexOutOfRange {
+                    index: i,
+                    len: n as usize,
+                    span,
+                });
+                return Flow::Normal;
+            };
+            let at = base + k;
+            f.f[at] = match op {
+                None => v,
+                Some(BinOp::Add) => f.f[at] + v,
+                Some(BinOp::Sub) => f.f[at] - v,
+                Some(BinOp::Mul) => f.f[at] * v,
+                Some(BinOp::Div) => f.f[at] / v,
+                Some(BinOp::Rem) => f.f[at] % v,
+                Some(BinOp::Pow) => f.f[at].powf(v),
+                Some(_) => v,
+            };
+            Flow::Normal
+        }))
+    }
+
+    /// Code that evaluates `e` for its effects only.
+    fn effect(&mut self, fi: usize, e: &TExpr) -> R<S> {
+        Ok(match &e.kind {
+            Expr::If(c, then, els) => {
+                let c = self.bool(fi, c)?.code();
+                let (a, b) = (self.block(fi, then)?, self.block(fi, els)?);
+                s(move |f| if c(f) { a(f) } else { b(f) })
+            }
+            Expr::Block(b) => self.block(fi, b)?,
+            Expr::Schema(i, args) => self.schema_effect(fi, *i, args, e.span)?,
+            Expr::Call(callee, args) => self.call_setup(fi, *callee, args)?,
+            Expr::Unit
+            | Expr::Name { .. }
+            | Expr::Local(_)
+            | Expr::Float(_)
+            | Expr::Int(_)
+            | Expr::Bool(_) => s(|_| Flow::Normal),
+            _ => match e.ty {
+                Ty::Float => {
+                    let c = self.float(fi, e)?.code();
+                    s(move |f| {
+                        c(f);
+                        Flow::Normal
+                    })
+                }
+                Ty::Vec(_) => {
+                    let c = self.vector(fi, e)?.code;
+                    s(move |f| {
+                        if let Some(c) = &c {
+                            c(f);
+                        }
+                        Flow::Normal
+                    })
+                }
+                Ty::Int => {
+                    let c = self.int(fi, e)?.code();
+                    s(move |f| {
+                        c(f);
+                        Flow::Normal
+                    })
+                }
+                Ty::Bool => {
+                    let c = self.bool(fi, e)?.code();
+                    s(move |f| {
+                        c(f);
+                        Flow::Normal
+                    })
+                }
+                _ => return Err(unsupported("this expression as a statement", e)),
+            },
+        })
+    }
+
+    /// A value-yielding `if`/block: statements then a tail.
+    fn value_block<'e>(&mut self, fi: usize, b: &'e Block) -> R<(S, &'e TExpr)> {
+        let Some(t) = &b.tail else {
+            return Err(CompileError::Unsupported {
+                what: "a branch without a value where one is needed".into(),
+                span: Span::point(0),
+            });
+        };
+        if b.stmts
+            .iter()
+            .any(|st| matches!(st, Stmt::Return(_) | Stmt::Break | Stmt::Continue))
+        {
+            return Err(unsupported("`return` inside an expression", t));
+        }
+        Ok((sequence(self.stmts(fi, &b.stmts)?), t))
+    }
+
+    pub(super) fn float(&mut self, fi: usize, e: &TExpr) -> R<CF> {
+        Ok(match &e.kind {
+            Expr::Float(x) => CF::Const(*x),
+            Expr::Local(l) => CF::Slot(self.fslot(fi, *l)),
+            Expr::ToFloat(x) => self.int(fi, x)?.to_float(),
+            Expr::Neg(x) => self.float(fi, x)?.map(|v| -v),
+            Expr::Binary(op, a, b) => {
+                let (a, b) = (self.float(fi, a)?, self.float(fi, b)?);
+                float_arith(*op, a, b)
+            }
+            Expr::Index(v, i) => self.index(fi, v, i)?,
+            Expr::Swizzle { base, start, .. } => self.vector(fi, base)?.component(*start as usize),
+            Expr::Builtin(b, args) => self.float_builtin(fi, *b, args)?,
+            Expr::If(..) | Expr::Block(_) | Expr::Call(..) | Expr::Schema(..) => {
+                let (code, at) = self.via_slot(fi, e)?;
+                CF::Code(Box::new(move |f| {
+                    code(f);
+                    f.f[at]
+                }))
+            }
+            _ => return Err(unsupported("this float expression", e)),
+        })
+    }
+
+    /// Evaluate a compound expression into a fresh slot; returns code and
+    /// the float slot (or int slot for ints and bools).
+    fn via_slot(&mut self, fi: usize, e: &TExpr) -> R<(V, usize)> {
+        let slot = self.alloc(e.ty);
+        let at = match slot {
+            Slot::F(a) | Slot::I(a) => a,
+            Slot::None => return Err(unsupported("this value", e)),
+        };
+        let code: V = match &e.kind {
+            Expr::If(c, then, els) => {
+                let c = self.bool(fi, c)?.code();
+                let (ts, tt) = self.value_block(fi, then)?;
+                let (es, et) = self.value_block(fi, els)?;
+                let (tw, ew) = (self.store(fi, tt, slot)?, self.store(fi, et, slot)?);
+                Box::new(move |f| {
+                    if c(f) {
+                        ts(f);
+                        tw(f);
+                    } else {
+                        es(f);
+                        ew(f);
+                    }
+                })
+            }
+            Expr::Block(b) => {
+                let (bs, bt) = self.value_block(fi, b)?;
+                let w = self.store(fi, bt, slot)?;
+                Box::new(move |f| {
+                    bs(f);
+                    w(f);
+                })
+            }
+            Expr::Call(callee, args) => {
+                let setup = self.call_setup(fi, *callee, args)?;
+                let ret = self.rets[*callee];
+                let n = match e.ty {
+                    Ty::Vec(n) => n as usize,
+                    _ => 1,
+                };
+                match (ret, slot) {
+                    (Slot::F(r), Slot::F(d)) => Box::new(move |f| {
+                        setup(f);
+                        f.f.copy_within(r..r + n, d);
+                    }),
+                    (Slot::I(r), Slot::I(d)) => Box::new(move |f| {
+                        setup(f);
+                        f.i[d] = f.i[r];
+                    }),
+                    _ => return Err(unsupported("this call", e)),
+                }
+            }
+            Expr::Schema(i, args) => self.host_call(fi, *i, args, slot, e)?,
+            _ => return Err(unsupported("this expression", e)),
+        };
+        Ok((code, at))
+    }
+
+    fn index(&mut self, fi: usize, v: &TExpr, i: &TExpr) -> R<CF> {
+        let n = v.ty.vec_dim().unwrap_or(0) as i64;
+        if let Expr::Int(k) = i.kind {
+            if let Some(k) = resolve_index(k, n) {
+                return Ok(self.vector(fi, v)?.component(k));
+            }
+        }
+        let vec = self.vector(fi, v)?;
+        let (base, code) = (vec.base, vec.code);
+        let idx = self.int(fi, i)?.code();
+        let span = i.span;
+        Ok(CF::Code(Box::new(move |f| {
+            if let Some(c) = &code {
+                c(f);
+            }
+            let k = idx(f);
+            match resolve_index(k, n) {
+                Some(k) => f.f[base + k],
+                None => {
+                    f.fail(ExecError::IndexOutOfRange {
+                        index: k,
+                        len: n as usize,
+                        span,
+                    });
+                    0.0
+                }
+            }
+        })))
+    }
+
+    fn float_builtin(&mut self, fi: usize, b: Builtin, args: &[TExpr]) -> R<CF> {
+        Ok(match (b, args) {
+            (Builtin::Norm, [v]) => vector::norm(self.vector(fi, v)?),
+            (Builtin::Dot, [a, b]) => {
+                let (a, b) = (self.vector(fi, a)?, self.vector(fi, b)?);
+                vector::dot(a, b)
+            }
+            (Builtin::Clip, [x, lo, hi]) => {
+                let (x, lo, hi) = (
+                    self.float(fi, x)?.code(),
+                    self.float(fi, lo)?,
+                    self.float(fi, hi)?,
+                );
+                match (lo, hi) {
+                    (CF::Const(l), CF::Const(h)) => {
+                        CF::Code(Box::new(move |f| builtins::clip(x(f), l, h)))
+                    }
+                    (lo, hi) => {
+                        let (lo, hi) = (lo.code(), hi.code());
+                        CF::Code(Box::new(move |f| {
+                            let v = x(f);
+                            builtins::clip(v, lo(f), hi(f))
+                        }))
+                    }
+                }
+            }
+            (Builtin::Min | Builtin::Max, [a, c]) => {
+                let (a, c) = (self.float(fi, a)?, self.float(fi, c)?);
+                if b == Builtin::Min {
+                    super::scalar::specialise!(CF, a, c, |x, y| builtins::fmin(x, y))
+                } else {
+                    super::scalar::specialise!(CF, a, c, |x, y| builtins::fmax(x, y))
+                }
+            }
+            (Builtin::Atan2, [y, x]) => {
+                let (y, x) = (self.float(fi, y)?, self.float(fi, x)?);
+                super::scalar::specialise!(CF, y, x, |a, c| a.atan2(c))
+            }
+            (Builtin::Unary(u), [x]) => {
+                let x = self.float(fi, x)?;
+                match x {
+                    CF::Const(c) => CF::Const(u.apply(c)),
+                    other => {
+                        let c = other.code();
+                        CF::Code(Box::new(move |f| u.apply(c(f))))
+                    }
+                }
+            }
+            _ => {
+                return Err(CompileError::Unsupported {
+                    what: format!("`{}` yielding a float", builtins::name(b)),
+                    span: Span::point(0),
+                })
+            }
+        })
+    }
+
+    pub(super) fn int(&mut self, fi: usize, e: &TExpr) -> R<CI> {
+        Ok(match &e.kind {
+            Expr::Int(i) => CI::Const(*i),
+            Expr::Local(l) => CI::Slot(self.islot(fi, *l)),
+            Expr::Neg(x) => {
+                let x = self.int(fi, x)?.code();
+                let span = e.span;
+                CI::Code(Box::new(move |f| {
+                    let v = x(f);
+                    v.checked_neg().unwrap_or_else(|| {
+                        f.fail(ExecError::Overflow { op: "-", span });
+                        0
+                    })
+                }))
+            }
+            Expr::Binary(op, a, b) => {
+                let (a, b) = (self.int(fi, a)?, self.int(fi, b)?);
+                int_arith(*op, a, b, e.span)
+            }
+            Expr::Builtin(b, args) => {
+                let codes: Vec<_> = args
+                    .iter()
+                    .map(|a| self.int(fi, a).map(CI::code))
+                    .collect::<R<_>>()?;
+                match (b, codes.as_slice()) {
+                    (Builtin::Unary(UnaryFn::Abs), [_]) => {
+                        let x = codes
+                            .into_iter()
+                            .next()
+                            .ok_or_else(|| unsupported("abs", e))?;
+                        let span = e.span;
+                        CI::Code(Box::new(move |f| {
+                            let v = x(f);
+                            v.checked_abs().unwrap_or_else(|| {
+                                f.fail(ExecError::Overflow { op: "abs", span });
+                                0
+                            })
+                        }))
+                    }
+                    (Builtin::Min | Builtin::Max, [_, _]) => {
+                        let mut it = codes.into_iter();
+                        let (a, c) = (
+                            it.next().ok_or_else(|| unsupported("min", e))?,
+                            it.next().ok_or_else(|| unsupported("min", e))?,
+                        );
+                        if *b == Builtin::Min {
+                            CI::Code(Box::new(move |f| {
+                                let x = a(f);
+                                x.min(c(f))
+                            }))
+                        } else {
+                            CI::Code(Box::new(move |f| {
+                                let x = a(f);
+                                x.max(c(f))
+                            }))
+                        }
+                    }
+                    _ => return Err(unsupported("this integer builtin", e)),
+                }
+            }
+            Expr::If(..) | Expr::Block(_) | Expr::Call(..) | Expr::Schema(..) => {
+                let (code, at) = self.via_slot(fi, e)?;
+                CI::Code(Box::new(move |f| {
+                    code(f);
+                    f.i[at]
+                }))
+            }
+            _ => return Err(unsupported("this integer expression", e)),
+        })
+    }
+
+    pub(super) fn bool(&mut self, fi: usize, e: &TExpr) -> R<CB> {
+        Ok(match &e.kind {
+            Expr::Bool(b) => CB::Const(*b),
+            Expr::Local(l) => {
+                let at = self.islot(fi, *l);
+                CB::Code(Box::new(move |f| f.i[at] != 0))
+            }
+            Expr::Not(x) => match self.bool(fi, x)? {
+                CB::Const(b) => CB::Const(!b),
+                CB::Code(c) => CB::Code(Box::new(move |f| !c(f))),
+            },
+            Expr::And(a, b) => {
+                let (a, b) = (self.bool(fi, a)?.code(), self.bool(fi, b)?.code());
+                CB::Code(Box::new(move |f| a(f) && b(f)))
+            }
+            Expr::Or(a, b) => {
+                let (a, b) = (self.bool(fi, a)?.code(), self.bool(fi, b)?.code());
+                CB::Code(Box::new(move |f| a(f) || b(f)))
+            }
+            Expr::Binary(op, a, b) => match (a.ty, b.ty) {
+                (Ty::Float, Ty::Float) => {
+                    let (a, b) = (self.float(fi, a)?, self.float(fi, b)?);
+                    float_compare(*op, a, b)
+                }
+                (Ty::Int, Ty::Int) => {
+                    let (a, b) = (self.int(fi, a)?, self.int(fi, b)?);
+                    int_compare(*op, a, b)
+                }
+                (Ty::Bool, Ty::Bool) => {
+                    let (a, b) = (self.bool(fi, a)?.code(), self.bool(fi, b)?.code());
+                    if *op == BinOp::Eq {
+                        CB::Code(Box::new(move |f| a(f) == b(f)))
+                    } else {
+                        CB::Code(Box::new(move |f| a(f) != b(f)))
+                    }
+                }
+                _ => return Err(unsupported("this comparison", e)),
+            },
+            Expr::If(..) | Expr::Block(_) | Expr::Call(..) | Expr::Schema(..) => {
+                let (code, at) = self.via_slot(fi, e)?;
+                CB::Code(Box::new(move |f| {
+                    code(f);
+                    f.i[at] != 0
+                }))
+            }
+            _ => return Err(unsupported("this bool expression", e)),
+        })
+    }
+
+    pub(super) fn vector(&mut self, fi: usize, e: &TExpr) -> R<CV> {
+        let n = e.ty.vec_dim().unwrap_or(0) as usize;
+        Ok(match &e.kind {
+            Expr::Local(l) => CV::at(self.fslot(fi, *l), n),
+            Expr::VecLit(items) => {
+                let consts: Option<Vec<f64>> = items
+                    .iter()
+                    .map(|x| {
+                        if let Expr::Float(c) = x.kind {
+                            Some(c)
+                        } else {
+                            None
+                        }
+                    })
+                    .collect();
+                let dst = self.alloc_f(n);
+                match consts {
+                    Some(values) => {
+                        self.init_f[dst..dst + n].copy_from_slice(&values);
+                        CV::at(dst, n)
+                    }
+                    None => {
+                        let cs = items
+                            .iter()
+                            .map(|x| self.float(fi, x))
+                            .collect::<R<Vec<_>>>()?;
+                        vector::from_components(cs, dst)
+                    }
+                }
+            }
+            Expr::Neg(x) => {
+                let x = self.vector(fi, x)?;
+                let dst = self.alloc_f(n);
+                vector::map(x, dst, |v| -v)
+            }
+            Expr::Binary(op, a, b) => {
+                let dst = self.alloc_f(n);
+                match (a.ty, b.ty) {
+                    (Ty::Vec(_), Ty::Vec(_)) => {
+                        let a = self.vector_stable(fi, a, b)?;
+                        let b = self.vector(fi, b)?;
+                        vector::vec_vec(*op, a, b, dst)
+                    }
+                    (Ty::Vec(_), _) => {
+                        let a = self.vector_stable(fi, a, b)?;
+                        let b = self.float(fi, b)?;
+                        vector::vec_scalar(*op, a, b, false, dst)
+                    }
+                    _ => {
+                        let s = self.float(fi, a)?;
+                        let v = self.vector(fi, b)?;
+                        vector::vec_scalar(*op, v, s, true, dst)
+                    }
+                }
+            }
+            Expr::Swizzle { base, start, len } => {
+                self.vector(fi, base)?.slice(*start as usize, *len as usize)
+            }
+            Expr::Builtin(b, args) => self.vector_builtin(fi, *b, args, n)?,
+            Expr::If(..) | Expr::Block(_) | Expr::Call(..) | Expr::Schema(..) => {
+                let (code, at) = self.via_slot(fi, e)?;
+                CV {
+                    base: at,
+                    n,
+                    code: Some(code),
+                }
+            }
+            _ => return Err(unsupported("this vector expression", e)),
+        })
+    }
+
+    /// The left operand of a vector operation. If the right one may assign
+    /// to variables (a block or `if` inside an expression), copy the left
+    /// value first so it is read before the right side runs, as Rhai does.
+    fn vector_stable(&mut self, fi: usize, a: &TExpr, b: &TExpr) -> R<CV> {
+        let v = self.vector(fi, a)?;
+        if v.code.is_none() && may_assign(b) {
+            let dst = self.alloc_f(v.n);
+            let n = v.n;
+            let store = v.store(dst);
+            return Ok(CV {
+                base: dst,
+                n,
+                code: Some(store),
+            });
+        }
+        Ok(v)
+    }
+
+    fn operand(&mut self, fi: usize, e: &TExpr) -> R<Operand> {
+        Ok(if matches!(e.ty, Ty::Vec(_)) {
+            Operand::V(self.vector(fi, e)?)
+        } else {
+            Operand::S(self.float(fi, e)?)
+        })
+    }
+
+    fn vector_builtin(&mut self, fi: usize, b: Builtin, args: &[TExpr], n: usize) -> R<CV> {
+        let dst = self.alloc_f(n);
+        Ok(match (b, args) {
+            (Builtin::Zeros, _) => CV::at(dst, n),
+            (Builtin::Vec3, [x, y, z]) => {
+                let cs = vec![self.float(fi, x)?, self.float(fi, y)?, self.float(fi, z)?];
+                vector::from_components(cs, dst)
+            }
+            (Builtin::Normalize, [v]) => vector::normalize(self.vector(fi, v)?, dst),
+            (Builtin::Cross, [a, c]) => {
+                let (a, c) = (self.vector(fi, a)?, self.vector(fi, c)?);
+                vector::cross(a, c, dst)
+            }
+            (Builtin::Clip, [x, lo, hi]) => {
+                let x = self.vector(fi, x)?;
+                let (lo, hi) = (self.operand(fi, lo)?, self.operand(fi, hi)?);
+                vector::clip(x, lo, hi, dst)
+            }
+            (Builtin::Min | Builtin::Max, [a, c]) => {
+                let (a, c) = (self.operand(fi, a)?, self.operand(fi, c)?);
+                vector::min_max(a, c, n, b == Builtin::Min, dst)
+            }
+            (Builtin::Unary(u), [x]) => vector::unary(u, self.vector(fi, x)?, dst),
+            _ => {
+                return Err(CompileError::Unsupported {
+                    what: format!("`{}` yielding a vector", builtins::name(b)),
+                    span: Span::point(0),
+                })
+            }
+        })
+    }
+
+    /// Code for a call to a helper: arguments are evaluated into call-site
+    /// temporaries first (an argument may call the same helper), then copied
+    /// into the parameters, then the body runs.
+    fn call_setup(&mut self, fi: usize, callee: usize, args: &[TExpr]) -> R<S> {
+        let body = self.function_body(callee)?;
+        let params = self.program.functions[callee].params.clone();
+        let mut evals: Vec<V> = Vec::new();
+        let mut copies: Vec<(Slot, Slot, usize)> = Vec::new();
+        for (arg, p) in args.iter().zip(params) {
+            let tmp = self.alloc(arg.ty);
+            evals.push(self.store(fi, arg, tmp)?);
+            let width = arg.ty.vec_dim().map_or(1, usize::from);
+            copies.push((tmp, self.local_slot(callee, p), width));
+        }
+        Ok(s(move |f| {
+            for e in &evals {
+                e(f);
+            }
+            for &(from, to, n) in &copies {
+                match (from, to) {
+                    (Slot::F(a), Slot::F(b)) => f.f.copy_within(a..a + n, b),
+                    (Slot::I(a), Slot::I(b)) => f.i[b] = f.i[a],
+                    _ => {}
+                }
+            }
+            body(f);
+            Flow::Normal
+        }))
+    }
+
+    /// A host primitive writing its result to `slot`.
+    fn host_call(
+        &mut self,
+        fi: usize,
+        index: usize,
+        args: &[TExpr],
+        slot: Slot,
+        e: &TExpr,
+    ) -> R<V> {
+        let decl = &self.schema.functions[index];
+        if decl.kind != FunctionKind::Host {
+            return Err(unsupported("a reward-API call inside an expression", e));
+        }
+        let host = self
+            .schema
+            .host_fn(&decl.name)
+            .cloned()
+            .ok_or_else(|| CompileError::UnboundHost(decl.name.clone()))?;
+        let name = decl.name.clone();
+        let mut evals = Vec::new();
+        let mut readers = Vec::new();
+        for a in args {
+            let tmp = self.alloc(a.ty);
+            evals.push(self.store(fi, a, tmp)?);
+            readers.push((tmp, a.ty));
+        }
+        let (width, to_int) = match e.ty {
+            Ty::Vec(n) => (n as usize, false),
+            Ty::Int | Ty::Bool => (1, true),
+            _ => (1, false),
+        };
+        let span = e.span;
+        Ok(Box::new(move |f: &mut Frame| {
+            for ev in &evals {
+                ev(f);
+            }
+            // Fixed-size buffers: no allocation per call.
+            let mut out = [0.0f64; 64];
+            let result = {
+                let mut host_args = [HostArg::Float(0.0); 16];
+                for (k, (slot, ty)) in readers.iter().enumerate().take(16) {
+                    host_args[k] = match (*slot, *ty) {
+                        (Slot::F(a), Ty::Vec(n)) => HostArg::Vec(&f.f[a..a + n as usize]),
+                        (Slot::F(a), _) => HostArg::Float(f.f[a]),
+                        (Slot::I(a), Ty::Bool) => HostArg::Bool(f.i[a] != 0),
+                        (Slot::I(a), _) => HostArg::Int(f.i[a]),
+                        (Slot::None, _) => HostArg::Float(0.0),
+                    };
+                }
+                host(&host_args[..readers.len().min(16)], &mut out[..width])
+            };
+            match result {
+                Err(message) => f.fail(ExecError::Host {
+                    name: name.clone(),
+                    message,
+                    span,
+                }),
+                Ok(()) => match slot {
+                    Slot::F(d) => f.f[d..d + width].copy_from_slice(&out[..width]),
+                    Slot::I(d) if to_int => f.i[d] = out[0] as i64,
+                    _ => {}
+                },
+            }
+        }))
+    }
+
+    /// A setter, reset or plan call: recorded for the reward specification.
+    fn schema_effect(&mut self, fi: usize, index: usize, args: &[TExpr], span: Span) -> R<S> {
+        let decl = &self.schema.functions[index];
+        if decl.kind == FunctionKind::Host {
+            let tmp = self.alloc(self.schema.ty(&decl.returns));
+            let call = TExpr {
+                kind: Expr::Schema(index, args.to_vec()),
+                ty: self.schema.ty(&decl.returns),
+                span,
+            };
+            let code = self.host_call(fi, index, args, tmp, &call)?;
+            return Ok(s(move |f| {
+                code(f);
+                Flow::Normal
+            }));
+        }
+        type Reader = Box<dyn Fn(&mut Frame) -> ArgValue + Send + Sync>;
+        let mut readers: Vec<Reader> = Vec::new();
+        for a in args {
+            let r: Reader = match (&a.kind, a.ty) {
+                (Expr::Name { name, .. }, _) => {
+                    let name = name.clone();
+                    Box::new(move |_| ArgValue::Name(name.clone()))
+                }
+                (_, Ty::Unit) => Box::new(|_| ArgValue::Unset),
+                (_, Ty::Float) => {
+                    let c = self.float(fi, a)?.code();
+                    Box::new(move |f| ArgValue::Float(c(f)))
+                }
+                (_, Ty::Int) => {
+                    let c = self.int(fi, a)?.code();
+                    Box::new(move |f| ArgValue::Int(c(f)))
+                }
+                (_, Ty::Bool) => {
+                    let c = self.bool(fi, a)?.code();
+                    Box::new(move |f| ArgValue::Bool(c(f)))
+                }
+                (_, Ty::Vec(n)) => {
+                    let v = self.vector(fi, a)?;
+                    let base = v.base;
+                    let code = v.code;
+                    Box::new(move |f| {
+                        if let Some(c) = &code {
+                            c(f);
+                        }
+                        ArgValue::Vec(f.f[base..base + n as usize].to_vec())
+                    })
+                }
+                _ => return Err(unsupported("this argument", a)),
+            };
+            readers.push(r);
+        }
+        Ok(s(move |f| {
+            let args = readers.iter().map(|r| r(f)).collect();
+            f.calls.push(RecordedCall {
+                function: index,
+                args,
+            });
+            Flow::Normal
+        }))
+    }
+}
+
+fn target_ty(place: &Place, local_ty: Ty) -> Ty {
+    match place {
+        Place::Local(_) => local_ty,
+        Place::Swizzle(_, _, 1) | Place::Index(..) => Ty::Float,
+        Place::Swizzle(_, _, len) => Ty::Vec(*len),
+    }
+}
+
+/// Rhai's index rule: negative counts from the end.
+#[inline]
+fn resolve_index(i: i64, n: i64) -> Option<usize> {
+    let k = if i < 0 { i + n } else { i };
+    (0..n).contains(&k).then_some(k as usize)
+}
+
+fn sequence(mut stmts: Vec<S>) -> S {
+    match stmts.len() {
+        0 => s(|_| Flow::Normal),
+        1 => stmts.pop().unwrap_or_else(|| s(|_| Flow::Normal)),
+        _ => s(move |f| {
+            for st in &stmts {
+                let flow = st(f);
+                if flow != Flow::Normal {
+                    return flow;
+                }
+            }
+            Flow::Normal
+        }),
+    }
+}
+
+/// Whether evaluating `e` may assign to a variable of the enclosing scope.
+fn may_assign(e: &TExpr) -> bool {
+    let mut found = false;
+    let b = Block {
+        stmts: vec![Stmt::Expr(e.clone())],
+        tail: None,
+    };
+    crate::lang::ir::visit_exprs(&b, &mut |x: &TExpr| {
+        if let Expr::If(_, t, f) = &x.kind {
+            found |= has_assign(t) || has_assign(f);
+        }
+        if let Expr::Block(inner) = &x.kind {
+            found |= has_assign(inner);
+        }
+    });
+    found
+}
+
+fn has_assign(b: &Block) -> bool {
+    b.stmts.iter().any(|s| matches!(s, Stmt::Assign(..)))
+}

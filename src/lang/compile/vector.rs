@@ -1,0 +1,334 @@
+//! Vector code. A compiled vector is code that leaves `n` components at
+//! `base`; reading a variable or a `.xyz` of it needs no code at all.
+
+use super::scalar::{CF, F};
+use super::Frame;
+use crate::lang::builtins::{self, UnaryFn};
+use crate::lang::ir::BinOp;
+
+/// Code writing a vector into its destination slots.
+pub(crate) type V = Box<dyn Fn(&mut Frame) + Send + Sync>;
+
+/// A compiled vector expression: after `code` runs (if any), the value is
+/// in `f[base .. base + n]`.
+pub(crate) struct CV {
+    pub base: usize,
+    pub n: usize,
+    pub code: Option<V>,
+}
+
+impl CV {
+    pub fn at(base: usize, n: usize) -> CV {
+        CV {
+            base,
+            n,
+            code: None,
+        }
+    }
+
+    /// Run the code (if any) and return the base.
+    #[inline(always)]
+    fn eval(code: &Option<V>, f: &mut Frame) {
+        if let Some(c) = code {
+            c(f);
+        }
+    }
+
+    /// Component `k` as a float.
+    pub fn component(self, k: usize) -> CF {
+        let at = self.base + k;
+        match self.code {
+            None => CF::Slot(at),
+            Some(c) => CF::Code(Box::new(move |f| {
+                c(f);
+                f.f[at]
+            })),
+        }
+    }
+
+    /// Components `start .. start + len`, sharing the code.
+    pub fn slice(self, start: usize, len: usize) -> CV {
+        CV {
+            base: self.base + start,
+            n: len,
+            code: self.code,
+        }
+    }
+
+    /// Code that computes the vector and copies it to `dst`.
+    pub fn store(self, dst: usize) -> V {
+        let (src, n) = (self.base, self.n);
+        match self.code {
+            None if src == dst => Box::new(|_| {}),
+            None => Box::new(move |f| f.f.copy_within(src..src + n, dst)),
+            Some(c) if src == dst => c,
+            Some(c) => Box::new(move |f| {
+                c(f);
+                f.f.copy_within(src..src + n, dst);
+            }),
+        }
+    }
+}
+
+macro_rules! elementwise {
+    ($a:ident, $b:ident, $dst:ident, $n:ident, |$x:ident, $y:ident| $body:expr) => {{
+        let (ab, bb) = ($a.base, $b.base);
+        let (ac, bc) = ($a.code, $b.code);
+        Box::new(move |f: &mut Frame| {
+            CV::eval(&ac, f);
+            CV::eval(&bc, f);
+            for k in 0..$n {
+                let ($x, $y) = (f.f[ab + k], f.f[bb + k]);
+                f.f[$dst + k] = $body;
+            }
+        }) as V
+    }};
+}
+
+macro_rules! with_scalar {
+    ($a:ident, $s:ident, $dst:ident, $n:ident, |$x:ident, $y:ident| $body:expr) => {{
+        let (ab, ac) = ($a.base, $a.code);
+        match $s {
+            CF::Const($y) => Box::new(move |f: &mut Frame| {
+                CV::eval(&ac, f);
+                for k in 0..$n {
+                    let $x = f.f[ab + k];
+                    f.f[$dst + k] = $body;
+                }
+            }) as V,
+            other => {
+                let s: F = other.code();
+                Box::new(move |f: &mut Frame| {
+                    CV::eval(&ac, f);
+                    let $y = s(f);
+                    for k in 0..$n {
+                        let $x = f.f[ab + k];
+                        f.f[$dst + k] = $body;
+                    }
+                }) as V
+            }
+        }
+    }};
+}
+
+/// `a op b` on two vectors, into `dst`.
+pub(crate) fn vec_vec(op: BinOp, a: CV, b: CV, dst: usize) -> CV {
+    let n = a.n;
+    let code = match op {
+        BinOp::Add => elementwise!(a, b, dst, n, |x, y| x + y),
+        BinOp::Sub => elementwise!(a, b, dst, n, |x, y| x - y),
+        BinOp::Mul => elementwise!(a, b, dst, n, |x, y| x * y),
+        BinOp::Div => elementwise!(a, b, dst, n, |x, y| x / y),
+        _ => unreachable!("the checker admits + - * / on vectors"),
+    };
+    CV {
+        base: dst,
+        n,
+        code: Some(code),
+    }
+}
+
+/// `a op s` (or `s op a` when `scalar_first`), into `dst`.
+pub(crate) fn vec_scalar(op: BinOp, a: CV, s: CF, scalar_first: bool, dst: usize) -> CV {
+    let n = a.n;
+    let code = match (op, scalar_first) {
+        (BinOp::Add, _) => with_scalar!(a, s, dst, n, |x, y| x + y),
+        (BinOp::Mul, _) => with_scalar!(a, s, dst, n, |x, y| x * y),
+        (BinOp::Sub, false) => with_scalar!(a, s, dst, n, |x, y| x - y),
+        (BinOp::Sub, true) => with_scalar!(a, s, dst, n, |x, y| y - x),
+        (BinOp::Div, false) => with_scalar!(a, s, dst, n, |x, y| x / y),
+        (BinOp::Div, true) => with_scalar!(a, s, dst, n, |x, y| y / x),
+        _ => unreachable!("the checker admits + - * / on vectors"),
+    };
+    CV {
+        base: dst,
+        n,
+        code: Some(code),
+    }
+}
+
+/// An element-wise map, into `dst`.
+pub(crate) fn map(a: CV, dst: usize, op: impl Fn(f64) -> f64 + Send + Sync + 'static) -> CV {
+    let (n, ab, ac) = (a.n, a.base, a.code);
+    CV {
+        base: dst,
+        n,
+        code: Some(Box::new(move |f| {
+            CV::eval(&ac, f);
+            for k in 0..n {
+                f.f[dst + k] = op(f.f[ab + k]);
+            }
+        })),
+    }
+}
+
+/// A unary builtin on each component.
+pub(crate) fn unary(u: UnaryFn, a: CV, dst: usize) -> CV {
+    map(a, dst, move |x| u.apply(x))
+}
+
+/// A bound for clip/min/max: a scalar or a vector.
+pub(crate) enum Operand {
+    S(CF),
+    V(CV),
+}
+
+impl Operand {
+    /// Code that makes the operand readable, and how to read component k.
+    fn split(self) -> (Option<V>, Reader) {
+        match self {
+            Operand::S(CF::Const(c)) => (None, Reader::Const(c)),
+            Operand::S(CF::Slot(s)) => (None, Reader::Slot(s)),
+            Operand::S(CF::Code(code)) => (None, Reader::Code(code)),
+            Operand::V(v) => (v.code, Reader::Vec(v.base)),
+        }
+    }
+}
+
+enum Reader {
+    Const(f64),
+    Slot(usize),
+    Code(F),
+    Vec(usize),
+}
+
+impl Reader {
+    /// A scalar reader evaluates its code once per call, into `cache`.
+    #[inline(always)]
+    fn prepare(&self, f: &mut Frame) -> f64 {
+        match self {
+            Reader::Const(c) => *c,
+            Reader::Slot(s) => f.f[*s],
+            Reader::Code(c) => c(f),
+            Reader::Vec(_) => 0.0,
+        }
+    }
+
+    #[inline(always)]
+    fn get(&self, f: &Frame, cached: f64, k: usize) -> f64 {
+        match self {
+            Reader::Vec(b) => f.f[b + k],
+            _ => cached,
+        }
+    }
+}
+
+/// `clip(a, lo, hi)` per component.
+pub(crate) fn clip(a: CV, lo: Operand, hi: Operand, dst: usize) -> CV {
+    let (n, ab, ac) = (a.n, a.base, a.code);
+    let (lc, lo) = lo.split();
+    let (hc, hi) = hi.split();
+    CV {
+        base: dst,
+        n,
+        code: Some(Box::new(move |f| {
+            CV::eval(&ac, f);
+            CV::eval(&lc, f);
+            CV::eval(&hc, f);
+            let (l, h) = (lo.prepare(f), hi.prepare(f));
+            for k in 0..n {
+                f.f[dst + k] = builtins::clip(f.f[ab + k], lo.get(f, l, k), hi.get(f, h, k));
+            }
+        })),
+    }
+}
+
+/// `min`/`max` with at least one vector operand.
+pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize) -> CV {
+    let (ac, a) = a.split();
+    let (bc, b) = b.split();
+    let op = if is_min {
+        builtins::fmin
+    } else {
+        builtins::fmax
+    };
+    CV {
+        base: dst,
+        n,
+        code: Some(Box::new(move |f| {
+            CV::eval(&ac, f);
+            CV::eval(&bc, f);
+            let (x, y) = (a.prepare(f), b.prepare(f));
+            for k in 0..n {
+                f.f[dst + k] = op(a.get(f, x, k), b.get(f, y, k));
+            }
+        })),
+    }
+}
+
+/// `norm(a)`.
+pub(crate) fn norm(a: CV) -> CF {
+    let (n, ab) = (a.n, a.base);
+    match a.code {
+        None => CF::Code(Box::new(move |f| builtins::norm(&f.f[ab..ab + n]))),
+        Some(c) => CF::Code(Box::new(move |f| {
+            c(f);
+            builtins::norm(&f.f[ab..ab + n])
+        })),
+    }
+}
+
+/// `dot(a, b)`, summed left to right.
+pub(crate) fn dot(a: CV, b: CV) -> CF {
+    let (n, ab, bb, ac, bc) = (a.n, a.base, b.base, a.code, b.code);
+    CF::Code(Box::new(move |f| {
+        CV::eval(&ac, f);
+        CV::eval(&bc, f);
+        let mut s = 0.0;
+        for k in 0..n {
+            s += f.f[ab + k] * f.f[bb + k];
+        }
+        s
+    }))
+}
+
+/// `normalize(a)`: `a` itself when its norm is 0.
+pub(crate) fn normalize(a: CV, dst: usize) -> CV {
+    let (n, ab, ac) = (a.n, a.base, a.code);
+    CV {
+        base: dst,
+        n,
+        code: Some(Box::new(move |f| {
+            CV::eval(&ac, f);
+            let len = builtins::norm(&f.f[ab..ab + n]);
+            for k in 0..n {
+                let x = f.f[ab + k];
+                f.f[dst + k] = if len == 0.0 { x } else { x / len };
+            }
+        })),
+    }
+}
+
+/// `cross(a, b)`.
+pub(crate) fn cross(a: CV, b: CV, dst: usize) -> CV {
+    let (ab, bb, ac, bc) = (a.base, b.base, a.code, b.code);
+    CV {
+        base: dst,
+        n: 3,
+        code: Some(Box::new(move |f| {
+            CV::eval(&ac, f);
+            CV::eval(&bc, f);
+            let (a0, a1, a2) = (f.f[ab], f.f[ab + 1], f.f[ab + 2]);
+            let (b0, b1, b2) = (f.f[bb], f.f[bb + 1], f.f[bb + 2]);
+            f.f[dst] = a1 * b2 - a2 * b1;
+            f.f[dst + 1] = a2 * b0 - a0 * b2;
+            f.f[dst + 2] = a0 * b1 - a1 * b0;
+        })),
+    }
+}
+
+/// A vector from scalar components, into `dst`.
+pub(crate) fn from_components(items: Vec<CF>, dst: usize) -> CV {
+    let n = items.len();
+    let codes: Vec<F> = items.into_iter().map(CF::code).collect();
+    CV {
+        base: dst,
+        n,
+        code: Some(Box::new(move |f| {
+            for (k, c) in codes.iter().enumerate() {
+                let x = c(f);
+                f.f[dst + k] = x;
+            }
+        })),
+    }
+}

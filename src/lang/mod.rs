@@ -1,0 +1,180 @@
+//! The lingo language: extraction from LLM answers, parsing on rhai, the
+//! type checker, diagnostics with fixes, the typed IR, and the closure
+//! compiler.
+//!
+//! The pipeline, one stage per module:
+//!
+//! ```text
+//! answer ─extract─► source ─habits─► lints
+//!                     └──parse (rhai)──► AST ─check (schema)──► IR ─compile──► closures
+//! ```
+//!
+//! This layer knows nothing of robots or simulators: it sees only a
+//! [`schema::Schema`].
+
+pub mod builtins;
+mod check;
+pub mod compile;
+pub mod diagnostic;
+pub mod extract;
+pub mod fix;
+pub mod habits;
+pub mod ir;
+pub mod lexer;
+pub mod schema;
+pub mod source;
+pub mod types;
+
+use diagnostic::{Code, Diagnostic};
+use ir::Program;
+use schema::Schema;
+use source::{SourceText, Span};
+
+/// Largest program accepted, in bytes. A controller is a few kilobytes.
+pub const MAX_SOURCE_BYTES: usize = 256 * 1024;
+
+/// Deepest expression nesting the parser accepts (Rhai's release default
+/// is 64 outside functions, 32 inside; long `else if` chains need more
+/// inside functions).
+pub const MAX_EXPR_DEPTH: usize = 64;
+
+/// The result of checking a program.
+#[derive(Clone, Debug)]
+pub struct CheckResult {
+    /// The typed program, when there are no errors.
+    pub program: Option<Program>,
+    /// Errors and warnings, in source order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl CheckResult {
+    /// Whether the program was accepted.
+    pub fn is_ok(&self) -> bool {
+        self.program.is_some()
+    }
+
+    /// The codes of the error diagnostics.
+    pub fn error_codes(&self) -> Vec<Code> {
+        self.diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.code)
+            .collect()
+    }
+}
+
+/// A rhai engine configured only to parse lingo: no packages, no module
+/// resolver, no optimiser (which would rewrite the AST the checker reports
+/// on), and depth limits that keep hostile nesting from exhausting the
+/// stack.
+pub fn parser_engine() -> rhai::Engine {
+    let mut engine = rhai::Engine::new_raw();
+    engine.set_optimization_level(rhai::OptimizationLevel::None);
+    engine.set_max_expr_depths(MAX_EXPR_DEPTH, MAX_EXPR_DEPTH);
+    engine.set_max_string_size(4096);
+    engine.set_max_functions(256);
+    engine.set_max_variables(1024);
+    engine
+}
+
+/// Check program text (already extracted from any answer) against a schema.
+///
+/// ```
+/// use lingo::lang::check_source;
+/// let schema = lingo::envs::schema("panda-reach").unwrap();
+/// let ok = check_source("fn controller(gripper_position, target_position) {
+///     let d = target_position - gripper_position;
+///     [d.x, d.y, d.z] * 10.0
+/// }", &schema);
+/// assert!(ok.is_ok(), "{:?}", ok.diagnostics);
+///
+/// let bad = check_source("fn controller(gripper_position) { gripper_position }", &schema);
+/// assert_eq!(bad.error_codes(), [lingo::lang::diagnostic::Code::WrongOutput]);
+/// ```
+pub fn check_source(text: &str, schema: &Schema) -> CheckResult {
+    let fail = |d: Diagnostic| CheckResult {
+        program: None,
+        diagnostics: vec![d],
+    };
+    if text.len() > MAX_SOURCE_BYTES {
+        return fail(
+            Diagnostic::error(
+                Code::SourceLimit,
+                Span::new(0, 0),
+                format!(
+                    "the program is {} bytes; the limit is {MAX_SOURCE_BYTES}",
+                    text.len()
+                ),
+            )
+            .with_label("too large")
+            .with_help("a controller or reward program is a few kilobytes"),
+        );
+    }
+    let lints = habits::lint(text);
+    let src = SourceText::new(text);
+    let engine = parser_engine();
+    let ast = match engine.compile(text) {
+        Ok(ast) => ast,
+        Err(e) => {
+            if lints.iter().any(Diagnostic::is_error) {
+                return CheckResult {
+                    program: None,
+                    diagnostics: lints,
+                };
+            }
+            return fail(parse_error(&src, &e));
+        }
+    };
+    let (program, mut diagnostics) = check::check(&src, &ast, schema);
+    diagnostics.retain(|d| !lints.iter().any(|l| l.span.overlaps(d.span)));
+    diagnostics.extend(lints);
+    diagnostics.sort_by_key(|d| (d.span.start, d.code));
+    let program = program.filter(|_| !diagnostics.iter().any(Diagnostic::is_error));
+    CheckResult {
+        program,
+        diagnostics,
+    }
+}
+
+fn parse_error(src: &SourceText, e: &rhai::ParseError) -> Diagnostic {
+    use rhai::ParseErrorType as P;
+    let span = src.span_at(e.1);
+    match &*e.0 {
+        P::ExprTooDeep => Diagnostic::error(
+            Code::SourceLimit,
+            span,
+            format!("expressions are nested more than {MAX_EXPR_DEPTH} deep"),
+        )
+        .with_label("nested too deeply")
+        .with_help("split the expression with `let` bindings"),
+        P::LiteralTooLarge(what, max) => Diagnostic::error(
+            Code::SourceLimit,
+            span,
+            format!("{what} exceeds the limit of {max}"),
+        )
+        .with_label("too large"),
+        P::UnexpectedEOF => Diagnostic::error(
+            Code::Syntax,
+            Span::point(src.text().trim_end().len()),
+            "the program ends in the middle of a statement",
+        )
+        .with_label("unexpected end")
+        .with_help("check for a missing `}` or `)`; the answer may have been cut off"),
+        other => {
+            let message = other.to_string();
+            let mut d = Diagnostic::error(
+                Code::Syntax,
+                span,
+                format!(
+                    "syntax error: {}",
+                    message.to_lowercase().trim_end_matches('.')
+                ),
+            )
+            .with_label("here");
+            if message.contains("';'") || message.contains("terminate") {
+                d = d.with_help("statements end with `;`");
+            }
+            d
+        }
+    }
+}

@@ -1,0 +1,426 @@
+//! Schemas: the typed interface a program is checked against.
+//!
+//! A [`Schema`] names the program's inputs and their types, the output
+//! type, the functions the program may call (host primitives, reward-term
+//! setters, `execute_plan`/`reset_reward`) with typed signatures, and the
+//! named entity sets (objects, joints, feet). The checker, the compiler, the
+//! prompt's API listing and the constrained-decoding grammar are all derived
+//! from it. Bundled robots define theirs in Rust; a user's own simulator
+//! loads one from TOML ([`Schema::from_toml`]).
+
+mod markdown;
+mod toml_file;
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::sync::Arc;
+
+pub use toml_file::SchemaError;
+
+use super::types::{Ty, MAX_VECTOR_DIM};
+
+/// The type of an input, parameter or output as a schema writes it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ValueType {
+    /// `float`
+    Float,
+    /// `int`
+    Int,
+    /// `bool`
+    Bool,
+    /// `vecN`, e.g. `vec3`.
+    Vec(u16),
+    /// `quat`: a unit quaternion `[w, x, y, z]`, a `vec4` to the checker.
+    Quat,
+    /// A name from the entity set of this name (e.g. `object`).
+    Name(String),
+    /// `()` — only as a return type.
+    Unit,
+}
+
+impl ValueType {
+    /// Parse `float`, `vec3`, `quat`, an entity set's name, ...
+    pub fn parse(s: &str, entity_sets: &[EntitySet]) -> Option<ValueType> {
+        Some(match s {
+            "float" => ValueType::Float,
+            "int" => ValueType::Int,
+            "bool" => ValueType::Bool,
+            "quat" => ValueType::Quat,
+            "unit" | "()" => ValueType::Unit,
+            _ => {
+                if let Some(n) = s.strip_prefix("vec") {
+                    let n: u16 = n.parse().ok()?;
+                    if n == 0 || n > MAX_VECTOR_DIM {
+                        return None;
+                    }
+                    ValueType::Vec(n)
+                } else if entity_sets.iter().any(|e| e.name == s) {
+                    ValueType::Name(s.to_string())
+                } else {
+                    return None;
+                }
+            }
+        })
+    }
+
+    /// Number of `f64`s in the flat input layout.
+    pub fn width(&self) -> usize {
+        match self {
+            ValueType::Vec(n) => *n as usize,
+            ValueType::Quat => 4,
+            ValueType::Unit => 0,
+            _ => 1,
+        }
+    }
+}
+
+impl fmt::Display for ValueType {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ValueType::Float => f.write_str("float"),
+            ValueType::Int => f.write_str("int"),
+            ValueType::Bool => f.write_str("bool"),
+            ValueType::Vec(n) => write!(f, "vec{n}"),
+            ValueType::Quat => f.write_str("quat"),
+            ValueType::Name(set) => f.write_str(set),
+            ValueType::Unit => f.write_str("()"),
+        }
+    }
+}
+
+/// A named input of a controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input {
+    /// Name, bound to the controller parameter of the same name.
+    pub name: String,
+    /// Type.
+    pub ty: ValueType,
+    /// What it means, with units.
+    pub doc: String,
+}
+
+/// A set of entity names, e.g. the objects of a scene.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EntitySet {
+    /// Singular name of the set, used as a type: `object`, `joint`, `foot`.
+    pub name: String,
+    /// The names, as programs write them.
+    pub names: Vec<String>,
+}
+
+/// What a schema function does, which decides how it is compiled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FunctionKind {
+    /// A pure function the host implements (RLBench's `is_close`).
+    Host,
+    /// Sets reward-term parameters; recorded in the reward specification.
+    Setter,
+    /// Restores every term to its defaults (`reset_reward`).
+    Reset,
+    /// Closes one plan segment with a duration (`execute_plan`).
+    Plan,
+}
+
+/// A parameter of a schema function.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// Name, as the reference documents it.
+    pub name: String,
+    /// Type.
+    pub ty: ValueType,
+    /// Whether `()` ("not set") is accepted.
+    pub optional: bool,
+    /// Value when a trailing argument is omitted; parameters with a default
+    /// may be left out from the end.
+    pub default: Option<f64>,
+    /// Documented range, warned about when a constant falls outside.
+    pub range: Option<(f64, f64)>,
+    /// What it means.
+    pub doc: String,
+}
+
+/// A function a program may call.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FunctionDecl {
+    /// Name.
+    pub name: String,
+    /// Kind.
+    pub kind: FunctionKind,
+    /// Parameters in order.
+    pub params: Vec<Param>,
+    /// Return type (`Unit` for setters).
+    pub returns: ValueType,
+    /// Groups of parameter names of which exactly one must be `()`.
+    pub exactly_one_unset: Vec<Vec<String>>,
+    /// What it does.
+    pub doc: String,
+}
+
+impl FunctionDecl {
+    /// Fewest arguments a call may pass.
+    pub fn min_arity(&self) -> usize {
+        self.params
+            .iter()
+            .rposition(|p| p.default.is_none())
+            .map_or(0, |i| i + 1)
+    }
+}
+
+/// The program kind a schema describes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProgramKind {
+    /// An entry function mapping inputs to an action.
+    Controller {
+        /// Name of the entry function, normally `controller`.
+        entry: String,
+        /// Its return type.
+        output: ValueType,
+        /// What the output means.
+        output_doc: String,
+    },
+    /// Top-level calls that yield a reward specification.
+    Reward,
+}
+
+/// The value a host primitive receives for one argument.
+#[derive(Clone, Copy, Debug)]
+pub enum HostArg<'a> {
+    /// A float (integers arrive converted).
+    Float(f64),
+    /// An integer.
+    Int(i64),
+    /// A boolean.
+    Bool(bool),
+    /// A vector.
+    Vec(&'a [f64]),
+}
+
+/// The implementation of a host primitive: reads its arguments, writes its
+/// result into `out` (one slot per float, vector component, bool as 0/1),
+/// and returns an error message to fail the call.
+pub type HostFn = Arc<dyn Fn(&[HostArg<'_>], &mut [f64]) -> Result<(), String> + Send + Sync>;
+
+/// A program interface. See the module docs.
+#[derive(Clone)]
+pub struct Schema {
+    /// Name, e.g. `panda-pick-and-place`.
+    pub name: String,
+    /// One paragraph for people and prompts.
+    pub description: String,
+    /// Controller or reward.
+    pub kind: ProgramKind,
+    /// Inputs, in flat-layout order.
+    pub inputs: Vec<Input>,
+    /// Callable functions besides lingo's builtins.
+    pub functions: Vec<FunctionDecl>,
+    /// Entity sets.
+    pub entities: Vec<EntitySet>,
+    /// Budget for the static operation bound of one call.
+    pub max_operations: u64,
+    host: BTreeMap<String, HostFn>,
+}
+
+impl fmt::Debug for Schema {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Schema")
+            .field("name", &self.name)
+            .field("kind", &self.kind)
+            .field("inputs", &self.inputs)
+            .field("functions", &self.functions)
+            .field("entities", &self.entities)
+            .field(
+                "bound_host_functions",
+                &self.host.keys().collect::<Vec<_>>(),
+            )
+            .finish()
+    }
+}
+
+/// Default budget: far above any real controller, far below a hang.
+pub const DEFAULT_MAX_OPERATIONS: u64 = 1_000_000;
+
+impl Schema {
+    /// An empty schema of the given kind; fill it with the builder methods.
+    pub fn new(name: impl Into<String>, kind: ProgramKind) -> Self {
+        Self {
+            name: name.into(),
+            description: String::new(),
+            kind,
+            inputs: Vec::new(),
+            functions: Vec::new(),
+            entities: Vec::new(),
+            max_operations: DEFAULT_MAX_OPERATIONS,
+            host: BTreeMap::new(),
+        }
+    }
+
+    /// A controller schema with entry `controller`.
+    pub fn controller(name: impl Into<String>, output: ValueType, output_doc: &str) -> Self {
+        Self::new(
+            name,
+            ProgramKind::Controller {
+                entry: "controller".into(),
+                output,
+                output_doc: output_doc.into(),
+            },
+        )
+    }
+
+    /// Set the description.
+    pub fn describe(mut self, description: &str) -> Self {
+        self.description = description.into();
+        self
+    }
+
+    /// Add an input.
+    pub fn input(mut self, name: &str, ty: ValueType, doc: &str) -> Self {
+        self.inputs.push(Input {
+            name: name.into(),
+            ty,
+            doc: doc.into(),
+        });
+        self
+    }
+
+    /// Add an entity set.
+    pub fn entity_set(mut self, name: &str, names: &[&str]) -> Self {
+        self.entities.push(EntitySet {
+            name: name.into(),
+            names: names.iter().map(|s| s.to_string()).collect(),
+        });
+        self
+    }
+
+    /// Add a function.
+    pub fn function(mut self, decl: FunctionDecl) -> Self {
+        self.functions.push(decl);
+        self
+    }
+
+    /// Bind the implementation of a declared host primitive.
+    pub fn bind_host(&mut self, name: &str, f: HostFn) -> Result<(), SchemaError> {
+        match self.function_decl(name) {
+            Some(decl) if decl.kind == FunctionKind::Host => {
+                self.host.insert(name.to_string(), f);
+                Ok(())
+            }
+            _ => Err(SchemaError::NotAHostFunction(name.to_string())),
+        }
+    }
+
+    /// The implementation of a host primitive, if bound.
+    pub fn host_fn(&self, name: &str) -> Option<&HostFn> {
+        self.host.get(name)
+    }
+
+    /// A declared function by name.
+    pub fn function_decl(&self, name: &str) -> Option<&FunctionDecl> {
+        self.functions.iter().find(|f| f.name == name)
+    }
+
+    /// An input by name.
+    pub fn input_decl(&self, name: &str) -> Option<&Input> {
+        self.inputs.iter().find(|i| i.name == name)
+    }
+
+    /// Index of an entity set by name.
+    pub fn entity_set_index(&self, name: &str) -> Option<u16> {
+        self.entities
+            .iter()
+            .position(|e| e.name == name)
+            .map(|i| i as u16)
+    }
+
+    /// The checker's type for a schema type.
+    pub fn ty(&self, t: &ValueType) -> Ty {
+        match t {
+            ValueType::Float => Ty::Float,
+            ValueType::Int => Ty::Int,
+            ValueType::Bool => Ty::Bool,
+            ValueType::Vec(n) => Ty::Vec(*n),
+            ValueType::Quat => Ty::Vec(4),
+            ValueType::Name(set) => Ty::Name(self.entity_set_index(set).unwrap_or(0)),
+            ValueType::Unit => Ty::Unit,
+        }
+    }
+
+    /// Offset of each input in the flat layout, and the layout's width.
+    pub fn layout(&self) -> (Vec<usize>, usize) {
+        let mut offsets = Vec::with_capacity(self.inputs.len());
+        let mut at = 0;
+        for input in &self.inputs {
+            offsets.push(at);
+            at += input.ty.width();
+        }
+        (offsets, at)
+    }
+
+    /// Whether programs for this schema are controllers.
+    pub fn is_controller(&self) -> bool {
+        matches!(self.kind, ProgramKind::Controller { .. })
+    }
+
+    /// The API listing in Markdown: what prompts show a model.
+    pub fn to_markdown(&self) -> String {
+        markdown::render(self)
+    }
+}
+
+/// Builder shorthand for a parameter.
+pub fn param(name: &str, ty: ValueType, doc: &str) -> Param {
+    Param {
+        name: name.into(),
+        ty,
+        optional: false,
+        default: None,
+        range: None,
+        doc: doc.into(),
+    }
+}
+
+impl Param {
+    /// Accept `()` meaning "not set".
+    pub fn optional(mut self) -> Self {
+        self.optional = true;
+        self
+    }
+
+    /// Allow omitting the argument; `value` is used then.
+    pub fn default(mut self, value: f64) -> Self {
+        self.default = Some(value);
+        self
+    }
+
+    /// The documented range.
+    pub fn range(mut self, lo: f64, hi: f64) -> Self {
+        self.range = Some((lo, hi));
+        self
+    }
+}
+
+/// Builder shorthand for a function declaration.
+pub fn function(
+    name: &str,
+    kind: FunctionKind,
+    params: Vec<Param>,
+    returns: ValueType,
+    doc: &str,
+) -> FunctionDecl {
+    FunctionDecl {
+        name: name.into(),
+        kind,
+        params,
+        returns,
+        exactly_one_unset: Vec::new(),
+        doc: doc.into(),
+    }
+}
+
+impl FunctionDecl {
+    /// Require that exactly one of the named parameters is `()`.
+    pub fn exactly_one_unset(mut self, names: &[&str]) -> Self {
+        self.exactly_one_unset
+            .push(names.iter().map(|s| s.to_string()).collect());
+        self
+    }
+}

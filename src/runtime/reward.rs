@@ -1,0 +1,118 @@
+//! Compiled reward programs and the reward specification they yield.
+
+use serde::Serialize;
+
+use super::{extract_program, RuntimeError};
+use crate::lang::compile::{self, ArgValue, Compiled};
+use crate::lang::schema::{FunctionKind, Schema};
+
+/// A reward program, compiled. Running it yields a [`RewardSpec`].
+pub struct RewardProgram {
+    code: Compiled,
+    schema: Schema,
+}
+
+/// One setter call with named arguments.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TermCall {
+    /// The setter.
+    pub function: String,
+    /// Arguments by parameter name, defaults filled in.
+    pub args: Vec<(String, ArgValue)>,
+}
+
+/// One `execute_plan`: the setter calls in force (since the last
+/// `reset_reward`), applied on top of the defaults, and the duration.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Plan {
+    /// Setter calls in order.
+    pub terms: Vec<TermCall>,
+    /// Seconds to plan for.
+    pub duration: f64,
+}
+
+/// What a reward program asks for: one plan per `execute_plan` call.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct RewardSpec {
+    /// Plans in order.
+    pub plans: Vec<Plan>,
+}
+
+impl RewardProgram {
+    /// Check and compile a reward program.
+    pub fn compile(source: &str, schema: &Schema) -> Result<RewardProgram, RuntimeError> {
+        if schema.is_controller() {
+            return Err(RuntimeError::WrongKind {
+                schema: schema.name.clone(),
+                actual: "controller",
+                wanted: "reward",
+            });
+        }
+        let checked = crate::lang::check_source(source, schema);
+        let program = checked
+            .program
+            .ok_or(RuntimeError::Check(checked.diagnostics))?;
+        let code = compile::compile(&program, schema)?;
+        Ok(RewardProgram {
+            code,
+            schema: schema.clone(),
+        })
+    }
+
+    /// Extract from a raw LLM answer, then compile.
+    pub fn from_answer(answer: &str, schema: &Schema) -> Result<RewardProgram, RuntimeError> {
+        let (program, _) = extract_program(answer, schema)?;
+        Self::compile(program, schema)
+    }
+
+    /// Run the program and collect its plans.
+    pub fn run(&self) -> Result<RewardSpec, RuntimeError> {
+        let mut frame = self.code.new_frame();
+        self.code.run(&mut frame)?;
+        spec_from_calls(
+            &self.schema,
+            frame.calls.into_iter().map(|c| (c.function, c.args)),
+        )
+    }
+}
+
+/// Fold recorded calls into plans: setters accumulate, `reset_reward`
+/// clears, `execute_plan` closes a plan with what is in force.
+pub(crate) fn spec_from_calls(
+    schema: &Schema,
+    calls: impl IntoIterator<Item = (usize, Vec<ArgValue>)>,
+) -> Result<RewardSpec, RuntimeError> {
+    let mut spec = RewardSpec::default();
+    let mut current: Vec<TermCall> = Vec::new();
+    for (index, args) in calls {
+        let decl = &schema.functions[index];
+        match decl.kind {
+            FunctionKind::Reset => current.clear(),
+            FunctionKind::Setter => current.push(TermCall {
+                function: decl.name.clone(),
+                args: decl
+                    .params
+                    .iter()
+                    .map(|p| p.name.clone())
+                    .zip(args)
+                    .collect(),
+            }),
+            FunctionKind::Plan => {
+                let duration = match args.first() {
+                    Some(ArgValue::Float(d)) => *d,
+                    Some(ArgValue::Int(i)) => *i as f64,
+                    _ => decl.params.first().and_then(|p| p.default).unwrap_or(2.0),
+                };
+                if !(duration.is_finite() && duration > 0.0) {
+                    return Err(RuntimeError::BadDuration(duration));
+                }
+                spec.plans.push(Plan {
+                    terms: current.clone(),
+                    duration,
+                });
+            }
+            FunctionKind::Host => {}
+        }
+    }
+    Ok(spec)
+}
