@@ -1,0 +1,185 @@
+//! `lingo demo`: the main job on bundled defaults. For now it checks,
+//! compiles and runs every bundled example program on sample inputs;
+//! the Panda, MPC and LLM work extends it to episodes, planned motions and
+//! generated programs.
+
+use std::process::ExitCode;
+
+use anyhow::{bail, Result};
+
+use lingo::lang::schema::ValueType;
+use lingo::runtime::{reference::ReferenceController, Controller, RewardProgram};
+
+/// Example programs compiled into the binary, so the demo runs from anywhere.
+const CONTROLLERS: &[(&str, &str, &str)] = &[
+    (
+        "reach.rhai",
+        "panda-reach",
+        include_str!("../../examples/controllers/reach.rhai"),
+    ),
+    (
+        "push.rhai",
+        "panda-push",
+        include_str!("../../examples/controllers/push.rhai"),
+    ),
+    (
+        "slide.rhai",
+        "panda-slide",
+        include_str!("../../examples/controllers/slide.rhai"),
+    ),
+    (
+        "pick_and_place.rhai",
+        "panda-pick-and-place",
+        include_str!("../../examples/controllers/pick_and_place.rhai"),
+    ),
+    (
+        "stack.rhai",
+        "panda-stack",
+        include_str!("../../examples/controllers/stack.rhai"),
+    ),
+    (
+        "rlbench_reach.rhai",
+        "rlbench-pose",
+        include_str!("../../examples/controllers/rlbench_reach.rhai"),
+    ),
+];
+
+const REWARDS: &[(&str, &str, &str)] = &[
+    (
+        "quadruped_sit_down.rhai",
+        "quadruped-reward",
+        include_str!("../../examples/rewards/quadruped_sit_down.rhai"),
+    ),
+    (
+        "quadruped_trot.rhai",
+        "quadruped-reward",
+        include_str!("../../examples/rewards/quadruped_trot.rhai"),
+    ),
+    (
+        "manipulator_open_drawer.rhai",
+        "manipulator-reward",
+        include_str!("../../examples/rewards/manipulator_open_drawer.rhai"),
+    ),
+    (
+        "manipulator_lift_apple.rhai",
+        "manipulator-reward",
+        include_str!("../../examples/rewards/manipulator_lift_apple.rhai"),
+    ),
+];
+
+/// A tiny deterministic generator for sample states (xorshift64*).
+struct Samples(u64);
+
+impl Samples {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+}
+
+fn fmt(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:+.3}")).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+pub fn run() -> Result<ExitCode> {
+    println!("lingo demo: bundled example programs, checked, compiled and run on sample inputs\n");
+    let mut failures = 0;
+    for (name, schema_name, src) in CONTROLLERS {
+        let schema = lingo::envs::schema(schema_name).expect("bundled");
+        let mut controller = match Controller::compile(src, &schema) {
+            Ok(c) => c,
+            Err(e) => {
+                println!("{name}: FAILED: {e}");
+                failures += 1;
+                continue;
+            }
+        };
+        let reference = ReferenceController::new(src, &schema)?;
+        println!(
+            "{name} ({schema_name}, operation bound {}):",
+            controller.program().op_bound
+        );
+        let mut rng = Samples(0x9E37_79B9_7F4A_7C15 ^ name.len() as u64);
+        for _ in 0..3 {
+            let mut inputs = controller.inputs();
+            for (i, input) in schema.inputs.iter().enumerate() {
+                let v: Vec<f64> = match &input.ty {
+                    ValueType::Bool => vec![f64::from(u8::from(rng.uniform(0.0, 1.0) < 0.5))],
+                    ValueType::Float => vec![rng.uniform(0.0, 0.08)],
+                    ty => (0..ty.width())
+                        .map(|k| {
+                            if k == 2 {
+                                rng.uniform(0.02, 0.2)
+                            } else {
+                                rng.uniform(-0.15, 0.15)
+                            }
+                        })
+                        .collect(),
+                };
+                let _ = i;
+                inputs.set(&input.name, &v)?;
+            }
+            let mut action = vec![0.0; controller.output_width()];
+            controller.act(&inputs, &mut action)?;
+            let oracle = reference.call(&inputs)?;
+            let agrees = if oracle == action {
+                "agrees with Rhai"
+            } else {
+                "DIFFERS from Rhai"
+            };
+            if oracle != action {
+                failures += 1;
+            }
+            let shown: Vec<String> = [
+                "gripper_position",
+                "object_position",
+                "object1_position",
+                "target_position",
+                "gripper_pose",
+            ]
+            .iter()
+            .filter_map(|n| inputs.get(n).ok().map(|v| format!("{n}={}", fmt(v))))
+            .take(2)
+            .collect();
+            println!(
+                "  {} -> action {}  ({agrees})",
+                shown.join(" "),
+                fmt(&action)
+            );
+        }
+    }
+    println!();
+    for (name, schema_name, src) in REWARDS {
+        let schema = lingo::envs::schema(schema_name).expect("bundled");
+        match RewardProgram::compile(src, &schema).and_then(|p| p.run()) {
+            Ok(spec) => {
+                println!("{name} ({schema_name}): {} plan(s)", spec.plans.len());
+                for (k, plan) in spec.plans.iter().enumerate() {
+                    let terms: Vec<&str> = plan.terms.iter().map(|t| t.function.as_str()).collect();
+                    println!(
+                        "  plan {}: {:.1} s with {}",
+                        k + 1,
+                        plan.duration,
+                        terms.join(", ")
+                    );
+                }
+            }
+            Err(e) => {
+                println!("{name}: FAILED: {e}");
+                failures += 1;
+            }
+        }
+    }
+    if failures > 0 {
+        bail!("{failures} example(s) failed");
+    }
+    println!(
+        "\nall {} examples ran; see `lingo check --help` to check your own programs",
+        CONTROLLERS.len() + REWARDS.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,68 @@
+//! The `lingo` command: ties the layers together. The only module that
+//! prints or uses `anyhow`.
+
+pub mod args;
+mod check;
+mod demo;
+mod schema;
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+
+use args::{Cli, Command};
+use lingo::lang::schema::Schema;
+
+/// Exit status for usage errors.
+pub const USAGE: u8 = 2;
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Check {
+            file,
+            schema,
+            format,
+            ir,
+            color,
+        } => check::check(&file, &load_schema(&schema)?, format, ir, color),
+        Command::Fix {
+            file,
+            schema,
+            write,
+        } => check::fix(&file, &load_schema(&schema)?, write),
+        Command::Schema { name, format, list } => schema::print(name.as_deref(), format, list),
+        Command::Demo => demo::run(),
+    }
+}
+
+/// A bundled schema by name, or a TOML schema file by path.
+pub fn load_schema(name: &str) -> Result<Schema> {
+    if let Some(s) = lingo::envs::schema(name) {
+        return Ok(s);
+    }
+    let path = Path::new(name);
+    if name.ends_with(".toml") || path.exists() {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading schema file {}", path.display()))?;
+        return Schema::from_toml(&text)
+            .with_context(|| format!("loading schema {}", path.display()));
+    }
+    bail!(
+        "unknown schema `{name}`; bundled schemas: {}",
+        lingo::envs::SCHEMA_NAMES.join(", ")
+    )
+}
+
+/// Read a program or answer file; invalid UTF-8 is reported with its offset.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        anyhow::anyhow!(
+            "{} is not UTF-8 text (invalid byte at offset {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
