@@ -356,7 +356,7 @@ pub fn render_human(
     let config = term::Config::default();
     let emit_all = |target: &mut dyn WriteColor| -> std::io::Result<()> {
         for diagnostic in diagnostics {
-            term::emit(target, &config, &file, &to_codespan(diagnostic, text.len()))
+            term::emit(target, &config, &file, &to_codespan(diagnostic, text))
                 .map_err(std::io::Error::other)?;
         }
         Ok(())
@@ -373,7 +373,8 @@ pub fn render_human(
     out.write_all(&bytes)
 }
 
-fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
+fn to_codespan(d: &Diagnostic, text: &str) -> cs::Diagnostic<()> {
+    let len = text.len();
     let clamp = |s: Span| s.start.min(len)..s.end.min(len).max(s.start.min(len));
     let base = match d.severity {
         Severity::Error => cs::Diagnostic::error(),
@@ -393,7 +394,11 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
             .iter()
             .map(|e| {
                 if e.replacement.is_empty() {
-                    format!("delete bytes {}..{}", e.span.start, e.span.end)
+                    let removed = text
+                        .get(e.span.range())
+                        .unwrap_or("")
+                        .trim_end_matches('\n');
+                    format!("remove `{removed}`")
                 } else {
                     format!("`{}`", e.replacement.trim_end_matches('\n'))
                 }

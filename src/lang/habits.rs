@@ -208,7 +208,16 @@ pub fn lint(text: &str) -> Vec<Diagnostic> {
         }
         i += 1;
     }
-    out.extend(missing_semicolons(text, &code));
+    let imports: Vec<Span> = out
+        .iter()
+        .filter(|d| matches!(d.code, Code::PythonImport | Code::Import))
+        .map(|d| d.span)
+        .collect();
+    out.extend(
+        missing_semicolons(text, &code)
+            .into_iter()
+            .filter(|d| !imports.iter().any(|i| i.overlaps(d.span))),
+    );
     out.sort_by_key(|d| (d.span.start, d.code));
     out
 }

@@ -306,7 +306,6 @@ fn engine(schema: &Schema, calls: Rc<RefCell<Vec<(usize, Vec<ArgValue>)>>>) -> E
     engine.set_max_call_levels(32);
     engine.set_max_array_size(4096);
     engine.set_max_map_size(64);
-    engine.set_strict_variables(true);
     engine.disable_symbol("eval");
     let start = Instant::now();
     engine.on_progress(move |_| {
