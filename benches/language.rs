@@ -1,1 +1,201 @@
-fn main() {}
+//! One call of a ~30-line pick-and-place controller, three ways, in one run:
+//! lingo's compiled closures, Rhai's evaluator on a pre-compiled AST, and
+//! the same logic as plain Rust. Prints ns/call and the ratios.
+//!
+//! Run: `cargo bench --bench language`
+//!
+//! A hand-written harness rather than criterion: the figures that matter
+//! are ratios between implementations measured in the same process, which
+//! this prints directly (median of repeated batches, inputs varied every
+//! call so nothing is hoisted).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use lingo::runtime::reference::ReferenceController;
+use lingo::runtime::{Controller, Inputs};
+
+const PROGRAM: &str = r#"
+fn controller(gripper_position, gripper_speed, gripper_finger_distance, object_position, target_position) {
+    let out = zeros(4);
+    let rel = object_position - gripper_position;
+    let rel_xy = norm([rel.x, rel.y, 0.0]);
+    let to_target = target_position - object_position;
+    let in_hand = gripper_finger_distance < 0.04 && norm(rel) < 0.02;
+    if norm(gripper_speed) > 0.5 {
+        out[3] = 0.0;
+    } else if in_hand && norm(to_target) < 0.01 {
+        out[3] = -0.05;
+    } else if in_hand && to_target.z > 0.02 && gripper_position.z < object_position.z + 0.005 {
+        out.z = 0.05;
+        out[3] = -0.05;
+    } else if in_hand {
+        out.xyz = clip(to_target, -0.05, 0.05);
+        out[3] = -0.05;
+    } else if norm(rel) < 0.015 && gripper_finger_distance > 0.04 {
+        out[3] = -0.05;
+    } else if rel_xy < 0.01 && gripper_finger_distance >= 0.06 {
+        out.xyz = clip(rel, -0.05, 0.05);
+        out[3] = 0.05;
+    } else if rel_xy < 0.01 {
+        out[3] = 0.05;
+    } else {
+        let hover = object_position + [0.0, 0.0, 0.06];
+        out.xyz = clip(hover - gripper_position, -0.05, 0.05);
+        out[3] = 0.05;
+    }
+    out
+}
+"#;
+
+/// The same controller written directly in Rust.
+#[inline(never)]
+fn plain_rust(g: [f64; 3], gs: [f64; 3], fingers: f64, o: [f64; 3], t: [f64; 3]) -> [f64; 4] {
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let norm = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    let clip3 = |a: [f64; 3]| a.map(|x| x.clamp(-0.05, 0.05));
+    let mut out = [0.0; 4];
+    let rel = sub(o, g);
+    let rel_xy = norm([rel[0], rel[1], 0.0]);
+    let to_target = sub(t, o);
+    let in_hand = fingers < 0.04 && norm(rel) < 0.02;
+    let set_xyz = |v: [f64; 3], out: &mut [f64; 4]| out[..3].copy_from_slice(&v);
+    if norm(gs) > 0.5 {
+        out[3] = 0.0;
+    } else if in_hand && norm(to_target) < 0.01 {
+        out[3] = -0.05;
+    } else if in_hand && to_target[2] > 0.02 && g[2] < o[2] + 0.005 {
+        out[2] = 0.05;
+        out[3] = -0.05;
+    } else if in_hand {
+        set_xyz(clip3(to_target), &mut out);
+        out[3] = -0.05;
+    } else if norm(rel) < 0.015 && fingers > 0.04 {
+        out[3] = -0.05;
+    } else if rel_xy < 0.01 && fingers >= 0.06 {
+        set_xyz(clip3(rel), &mut out);
+        out[3] = 0.05;
+    } else if rel_xy < 0.01 {
+        out[3] = 0.05;
+    } else {
+        set_xyz(clip3(sub([o[0], o[1], o[2] + 0.06], g)), &mut out);
+        out[3] = 0.05;
+    }
+    out
+}
+
+/// Median ns per call of `f` over `batches` batches of `n` calls.
+fn time(n: usize, batches: usize, mut f: impl FnMut(usize)) -> f64 {
+    for i in 0..n / 10 {
+        f(i);
+    }
+    let mut samples: Vec<f64> = (0..batches)
+        .map(|_| {
+            let start = Instant::now();
+            for i in 0..n {
+                f(i);
+            }
+            start.elapsed().as_nanos() as f64 / n as f64
+        })
+        .collect();
+    samples.sort_by(|a, b| a.total_cmp(b));
+    samples[batches / 2]
+}
+
+/// A handful of states that visit different branches.
+fn states() -> Vec<Vec<f64>> {
+    (0..16)
+        .map(|k| {
+            let s = k as f64 * 0.013;
+            let g = [0.02 + s, -0.01, 0.1 - s * 0.5];
+            let gs = [0.0, 0.01 * s, 0.0];
+            let fingers = if k % 3 == 0 { 0.03 } else { 0.07 };
+            let o = [0.02 + s * (k % 2) as f64, -0.01 + 0.001 * k as f64, 0.02];
+            let t = [0.1, 0.1 - s, 0.15];
+            [&g[..], &gs, &[fingers], &o, &t].concat()
+        })
+        .collect()
+}
+
+fn main() {
+    let schema = lingo::envs::schema("panda-pick-and-place").unwrap();
+    let mut compiled = Controller::compile(PROGRAM, &schema).expect("valid");
+    let reference = ReferenceController::new(PROGRAM, &schema).expect("valid");
+    // Layout: gripper_position, gripper_speed, finger, object_position,
+    // object_speed, object_orientation, object_rotational_speed, target.
+    let flat: Vec<Vec<f64>> = states()
+        .into_iter()
+        .map(|s| {
+            let mut inputs = Inputs::for_schema(&schema);
+            inputs.set("gripper_position", &s[0..3]).unwrap();
+            inputs.set("gripper_speed", &s[3..6]).unwrap();
+            inputs.set_scalar("gripper_finger_distance", s[6]).unwrap();
+            inputs.set("object_position", &s[7..10]).unwrap();
+            inputs.set("target_position", &s[10..13]).unwrap();
+            inputs.as_slice().to_vec()
+        })
+        .collect();
+    let inputs: Vec<Inputs> = flat
+        .iter()
+        .map(|f| {
+            let mut i = Inputs::for_schema(&schema);
+            i.as_mut_slice().copy_from_slice(f);
+            i
+        })
+        .collect();
+    let raw = states();
+
+    // The three must agree before they are timed.
+    for (f, s) in flat.iter().zip(&raw) {
+        let mut out = [0.0; 4];
+        compiled.act_flat(f, &mut out).unwrap();
+        let r = plain_rust(
+            s[0..3].try_into().unwrap(),
+            s[3..6].try_into().unwrap(),
+            s[6],
+            s[7..10].try_into().unwrap(),
+            s[10..13].try_into().unwrap(),
+        );
+        let mut i = Inputs::for_schema(&schema);
+        i.as_mut_slice().copy_from_slice(f);
+        assert_eq!(out.to_vec(), reference.call(&i).unwrap());
+        assert_eq!(out, r);
+    }
+
+    let n = raw.len();
+    let mut out = [0.0; 4];
+    let t_plain = time(2_000_000, 9, |i| {
+        let s = &raw[i % n];
+        black_box(plain_rust(
+            black_box(s[0..3].try_into().unwrap()),
+            black_box(s[3..6].try_into().unwrap()),
+            black_box(s[6]),
+            black_box(s[7..10].try_into().unwrap()),
+            black_box(s[10..13].try_into().unwrap()),
+        ));
+    });
+    let t_compiled = time(1_000_000, 9, |i| {
+        compiled
+            .act_flat(black_box(&flat[i % n]), &mut out)
+            .unwrap();
+        black_box(&out);
+    });
+    let t_rhai = time(5_000, 9, |i| {
+        black_box(reference.call(black_box(&inputs[i % n])).unwrap());
+    });
+
+    println!("pick-and-place controller, one call (median of 9 batches):");
+    println!("  plain Rust          {t_plain:>10.1} ns/call");
+    println!(
+        "  lingo compiled      {t_compiled:>10.1} ns/call   {:>6.2}x plain Rust",
+        t_compiled / t_plain
+    );
+    println!(
+        "  Rhai evaluator      {t_rhai:>10.1} ns/call   {:>6.0}x plain Rust",
+        t_rhai / t_plain
+    );
+    println!(
+        "  compiled is {:.0}x faster than Rhai's evaluator",
+        t_rhai / t_compiled
+    );
+}

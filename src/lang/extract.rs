@@ -118,7 +118,7 @@ fn relevant(code: &str, want: Want<'_>) -> bool {
 /// that contain the entry function (controllers) or call the reward API
 /// (rewards); if several remain and one contains all the others it wins,
 /// if they are all equal the first wins, otherwise the answer is ambiguous.
-pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Diagnostic> {
+pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic>> {
     let all = blocks(answer);
     let whole = Span::new(0, answer.len());
     if all.is_empty() {
@@ -126,10 +126,10 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Diagnostic> {
         let looks_like_code =
             trimmed.contains('(') || trimmed.contains(';') || trimmed.contains('{');
         if !looks_like_code {
-            return Err(no_code(
+            return Err(Box::new(no_code(
                 answer,
                 "the answer has no code block and no program text",
-            ));
+            )));
         }
         return Ok(Extracted {
             span: whole,
@@ -159,10 +159,10 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Diagnostic> {
         candidates.retain(|&i| relevant(&text(&all[i]), want));
     }
     let Some(&first) = candidates.first() else {
-        return Err(no_code(
+        return Err(Box::new(no_code(
             answer,
             "the answer's code blocks are empty or not program code",
-        ));
+        )));
     };
     let chosen = if candidates.len() == 1 {
         first
@@ -187,7 +187,7 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Diagnostic> {
         .with_help("put the complete program in one fenced block");
         d.notes
             .push(format!("program blocks start at {}", lines.join(", ")));
-        return Err(d);
+        return Err(Box::new(d));
     };
     let block = &all[chosen];
     let mut warnings = Vec::new();

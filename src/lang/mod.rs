@@ -88,7 +88,7 @@ pub fn parser_engine() -> rhai::Engine {
 /// }", &schema);
 /// assert!(ok.is_ok(), "{:?}", ok.diagnostics);
 ///
-/// let bad = check_source("fn controller(gripper_position) { gripper_position }", &schema);
+/// let bad = check_source("fn controller(gripper_position) { norm(gripper_position) }", &schema);
 /// assert_eq!(bad.error_codes(), [lingo::lang::diagnostic::Code::WrongOutput]);
 /// ```
 pub fn check_source(text: &str, schema: &Schema) -> CheckResult {

@@ -33,6 +33,6 @@ pub fn extract_program<'t>(
         ProgramKind::Controller { entry, .. } => Want::Controller(entry),
         ProgramKind::Reward => Want::Reward(&api),
     };
-    let e = extract::extract(answer, want).map_err(|d| RuntimeError::Extract(Box::new(d)))?;
+    let e = extract::extract(answer, want).map_err(RuntimeError::Extract)?;
     Ok((&answer[e.span.range()], e))
 }

@@ -8,7 +8,7 @@
 //! differential tests compare two implementations, not one twice.
 
 use std::any::TypeId;
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
@@ -300,16 +300,22 @@ fn arg_value(d: &Dynamic, ty: &ValueType) -> ArgValue {
 }
 
 /// A sandboxed engine for `schema`, recording reward calls into `calls`.
-fn engine(schema: &Schema, calls: Rc<RefCell<Vec<(usize, Vec<ArgValue>)>>>) -> Engine {
+/// Where reward-API calls are recorded.
+type Recorder = Rc<RefCell<Vec<(usize, Vec<ArgValue>)>>>;
+
+/// The engine and the start time of the current evaluation, which the
+/// caller resets before each run so the deadline applies per call.
+fn engine(schema: &Schema, calls: Recorder) -> (Engine, Rc<Cell<Instant>>) {
     let mut engine = crate::lang::parser_engine();
     engine.set_max_operations(10_000_000);
     engine.set_max_call_levels(32);
     engine.set_max_array_size(4096);
     engine.set_max_map_size(64);
     engine.disable_symbol("eval");
-    let start = Instant::now();
+    let start = Rc::new(Cell::new(Instant::now()));
+    let started = start.clone();
     engine.on_progress(move |_| {
-        (start.elapsed() > DEADLINE).then(|| Dynamic::from("deadline exceeded"))
+        (started.get().elapsed() > DEADLINE).then(|| Dynamic::from("deadline exceeded"))
     });
     register_builtins(&mut engine);
     for (index, decl) in schema.functions.iter().enumerate() {
@@ -369,12 +375,13 @@ fn engine(schema: &Schema, calls: Rc<RefCell<Vec<(usize, Vec<ArgValue>)>>>) -> E
             }
         }
     }
-    engine
+    (engine, start)
 }
 
 /// A controller on the reference evaluator.
 pub struct ReferenceController {
     engine: Engine,
+    started: Rc<Cell<Instant>>,
     ast: AST,
     entry: String,
     /// For each parameter: index into the schema's inputs.
@@ -387,7 +394,7 @@ impl ReferenceController {
         let ProgramKind::Controller { entry, .. } = &schema.kind else {
             return Err(ReferenceError::Parse("not a controller schema".into()));
         };
-        let engine = engine(schema, Rc::default());
+        let (engine, started) = engine(schema, Rc::default());
         let ast = engine
             .compile(source)
             .map_err(|e| ReferenceError::Parse(e.to_string()))?;
@@ -408,6 +415,7 @@ impl ReferenceController {
             .collect::<Result<_, _>>()?;
         Ok(Self {
             engine,
+            started,
             ast,
             entry: entry.clone(),
             params,
@@ -431,6 +439,7 @@ impl ReferenceController {
             })
             .collect();
         let options = rhai::CallFnOptions::new().eval_ast(false);
+        self.started.set(Instant::now());
         let out: Dynamic = self
             .engine
             .call_fn_with_options(
@@ -453,7 +462,8 @@ impl ReferenceController {
 /// Run a reward program on the reference evaluator.
 pub fn run_reward(source: &str, schema: &Schema) -> Result<RewardSpec, ReferenceError> {
     let calls = Rc::new(RefCell::new(Vec::new()));
-    let engine = engine(schema, calls.clone());
+    let (engine, started) = engine(schema, calls.clone());
+    started.set(Instant::now());
     let ast = engine
         .compile(source)
         .map_err(|e| ReferenceError::Parse(e.to_string()))?;

@@ -103,7 +103,7 @@ fn get_action(args: &[HostArg<'_>], out: &mut [f64]) -> Result<(), String> {
         Some(HostArg::Int(i)) => *i as f64,
         _ => return Err("action_limit must be a number".into()),
     };
-    if !(limit > 0.0) {
+    if limit.is_nan() || limit <= 0.0 {
         return Err(format!("action_limit must be positive, got {limit}"));
     }
     let mask = vec_arg(args, 4)?;

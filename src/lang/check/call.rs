@@ -448,7 +448,7 @@ impl<'a> Checker<'a> {
                     Expr::ToFloat(ref i) => self.const_int(cx, i).map(|i| i as f64),
                     _ => None,
                 };
-                if let Some(x) = value.filter(|x| !(*x > 0.0)) {
+                if let Some(x) = value.filter(|x| x.is_nan() || *x <= 0.0) {
                     self.error(
                         Diagnostic::error(
                             Code::BadPlanDuration,

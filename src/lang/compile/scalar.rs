@@ -62,7 +62,7 @@ impl CI {
         }
     }
 
-    pub fn to_float(self) -> CF {
+    pub fn into_float(self) -> CF {
         match self {
             CI::Const(c) => CF::Const(c as f64),
             CI::Slot(s) => CF::Code(Box::new(move |f| f.i[s] as f64)),

@@ -425,7 +425,7 @@ impl<'p> Compiler<'p> {
         Ok(match &e.kind {
             Expr::Float(x) => CF::Const(*x),
             Expr::Local(l) => CF::Slot(self.fslot(fi, *l)),
-            Expr::ToFloat(x) => self.int(fi, x)?.to_float(),
+            Expr::ToFloat(x) => self.int(fi, x)?.into_float(),
             Expr::Neg(x) => self.float(fi, x)?.map(|v| -v),
             Expr::Binary(op, a, b) => {
                 let (a, b) = (self.float(fi, a)?, self.float(fi, b)?);
