@@ -37,3 +37,25 @@ fn controller(gripper_position, gripper_finger_distance, object_position, target
     assert_eq!(spec, reference::run_reward(src, &schema).unwrap());
     println!("{spec:?}");
 }
+
+/// Regression: a closure's body lies inside its enclosing function's span;
+/// its statements were once checked as part of that function, depending on
+/// rhai's (build-seeded) hash order.
+#[test]
+fn closure_body_is_not_checked_as_the_enclosing_function() {
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    let r = lingo::lang::check_source(
+        "fn controller(gripper_position) {\n    let f = |x| x * 2.0;\n    gripper_position\n}",
+        &schema,
+    );
+    let codes = r.error_codes();
+    assert!(
+        codes.contains(&lingo::lang::diagnostic::Code::Closure),
+        "{codes:?}"
+    );
+    assert!(
+        !codes.contains(&lingo::lang::diagnostic::Code::UnknownVariable),
+        "{:#?}",
+        r.diagnostics
+    );
+}

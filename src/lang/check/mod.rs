@@ -121,7 +121,22 @@ pub(crate) fn check(
         used: HashSet::new(),
         diags: Vec::new(),
     };
-    let top = checker.collect_functions(ast);
+    // One AST per script function, sharing the function definitions: the
+    // only exact way to reach a body, since rhai does not export the type
+    // holding it (see `collect_functions`).
+    let per_function: Vec<AST> = ast
+        .iter_fn_def()
+        .map(|f| {
+            let (name, arity) = (f.name.clone(), f.params.len());
+            // `clone_functions_only_filtered` ignores its filter when the
+            // target module is empty (rhai 1.27), so retain on a clone.
+            let mut one = ast.clone();
+            one.clear_statements();
+            one.retain_functions(move |_, _, n, a| n == name.as_str() && a == arity);
+            one
+        })
+        .collect();
+    let top = checker.collect_functions(ast, &per_function);
     if checker.reject_recursion() {
         return (None, checker.diags);
     }
@@ -199,33 +214,25 @@ impl<'a> Checker<'a> {
     /// bodies are only reachable through `AST::walk` (rhai does not export
     /// their payload type), so each walked top-level statement is assigned
     /// to the function whose body span contains it.
-    fn collect_functions(&mut self, ast: &'a AST) -> Vec<&'a rhai::Stmt> {
-        let main_count = ast.statements().len();
-        let mut defs: Vec<(&'a rhai::ScriptFuncDef, Position, Position)> = ast
-            .iter_fn_def()
-            .map(|f| (&**f, f.body.start_position(), f.body.end_position()))
+    fn collect_functions(&mut self, ast: &'a AST, per_function: &'a [AST]) -> Vec<&'a rhai::Stmt> {
+        let mut defs: Vec<(&'a rhai::ScriptFuncDef, Position, Vec<&'a rhai::Stmt>)> = per_function
+            .iter()
+            .filter_map(|one| {
+                let def = one.iter_fn_def().next()?;
+                let mut body = Vec::new();
+                // `one` has no top-level statements, so every statement the
+                // walk reports at depth 1 is in this function's body.
+                one.walk(&mut |path: &[ASTNode]| {
+                    if let [ASTNode::Stmt(stmt)] = path {
+                        body.push(unsafe_extend(stmt));
+                    }
+                    true
+                });
+                Some((&**def, def.body.start_position(), body))
+            })
             .collect();
         defs.sort_by_key(|(_, start, _)| (start.line(), start.position()));
-        let mut bodies: Vec<Vec<&'a rhai::Stmt>> = vec![Vec::new(); defs.len()];
-        let mut seen = 0usize;
-        let key = |p: Position| (p.line().unwrap_or(0), p.position().unwrap_or(0));
-        ast.walk(&mut |path: &[ASTNode]| {
-            if let [ASTNode::Stmt(stmt)] = path {
-                if seen >= main_count {
-                    let at = key(stmt.position());
-                    if let Some(i) = defs
-                        .iter()
-                        .position(|(_, s, e)| key(*s) <= at && at <= key(*e))
-                    {
-                        // SAFETY of lifetimes: the walk borrows `ast` for 'a.
-                        bodies[i].push(unsafe_extend(stmt));
-                    }
-                }
-                seen += 1;
-            }
-            true
-        });
-        for ((def, start, _), body) in defs.into_iter().zip(bodies) {
+        for (def, start, body) in defs {
             let name = def.name.to_string();
             let name_span = self.fn_name_span(&name, start);
             let params_close = self.src.text()[name_span.end..]
@@ -644,7 +651,8 @@ impl<'a> Checker<'a> {
 
 /// Keep a `&Stmt` from the walk callback for the AST's lifetime. The walk
 /// hands out `&'a Stmt` behind an `ASTNode` whose lifetime the callback
-/// signature shortens; the statement itself lives in the AST for `'a`.
+/// signature shortens; the statement itself lives in the AST for `'a`
+/// (the per-function ASTs are owned by `check` for the whole check).
 fn unsafe_extend<'a>(stmt: &&rhai::Stmt) -> &'a rhai::Stmt {
     // SAFETY: `stmt` points into the `AST` borrowed for `'a` by
     // `collect_functions`; nothing is moved or dropped while the checker
