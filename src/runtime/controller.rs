@@ -146,7 +146,11 @@ impl Controller {
         }
         self.code.run(&mut self.frame)?;
         match self.out.0 {
-            Slot::F(s) => out.copy_from_slice(&self.frame.f[s..s + width]),
+            Slot::F(s) => {
+                for (o, x) in out.iter_mut().zip(&self.frame.f[s..s + width]) {
+                    *o = *x;
+                }
+            }
             Slot::I(s) => out[0] = self.frame.i[s] as f64,
             Slot::None => {}
         }

@@ -137,6 +137,27 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// Copy `n` float slots. Robot vectors are 2 to 7 long, where a plain
+    /// loop beats the `memmove` call `copy_within` makes.
+    #[inline(always)]
+    pub(crate) fn copy(&mut self, src: usize, dst: usize, n: usize) {
+        if src == dst {
+            return;
+        }
+        let (lo, hi) = (src.min(dst), src.max(dst) + n);
+        let window = &mut self.f[lo..hi];
+        let (s, d) = (src - lo, dst - lo);
+        if d < s {
+            for k in 0..n {
+                window[d + k] = window[s + k];
+            }
+        } else {
+            for k in (0..n).rev() {
+                window[d + k] = window[s + k];
+            }
+        }
+    }
+
     pub(crate) fn fail(&mut self, e: ExecError) {
         if self.err.is_none() {
             self.err = Some(e);

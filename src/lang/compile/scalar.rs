@@ -32,6 +32,8 @@ pub(crate) enum CI {
 /// A compiled bool expression.
 pub(crate) enum CB {
     Const(bool),
+    /// An integer slot holding 0 or 1.
+    Slot(usize),
     Code(B),
 }
 
@@ -41,6 +43,16 @@ impl CF {
             CF::Const(c) => Box::new(move |_| c),
             CF::Slot(s) => Box::new(move |f| f.f[s]),
             CF::Code(c) => c,
+        }
+    }
+
+    /// Evaluate in place: a match is cheaper than a call for the leaves.
+    #[inline(always)]
+    pub fn get(&self, f: &mut Frame) -> f64 {
+        match self {
+            CF::Const(c) => *c,
+            CF::Slot(s) => f.f[*s],
+            CF::Code(c) => c(f),
         }
     }
 
@@ -75,7 +87,18 @@ impl CB {
     pub fn code(self) -> B {
         match self {
             CB::Const(c) => Box::new(move |_| c),
+            CB::Slot(s) => Box::new(move |f| f.i[s] != 0),
             CB::Code(c) => c,
+        }
+    }
+
+    /// Evaluate in place.
+    #[inline(always)]
+    pub fn get(&self, f: &mut Frame) -> bool {
+        match self {
+            CB::Const(c) => *c,
+            CB::Slot(s) => f.i[*s] != 0,
+            CB::Code(c) => c(f),
         }
     }
 }

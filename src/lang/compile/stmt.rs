@@ -186,11 +186,7 @@ impl<'p> Compiler<'p> {
         Ok(match st {
             Stmt::Let(l, e) => {
                 let slot = self.local_slot(fi, *l);
-                let store = self.store(fi, e, slot)?;
-                s(move |f| {
-                    store(f);
-                    Flow::Normal
-                })
+                self.store_stmt(fi, e, slot)?
             }
             Stmt::Assign(place, op, e) => self.assign(fi, place, *op, e)?,
             Stmt::Expr(e) => self.effect(fi, e)?,
@@ -244,7 +240,7 @@ impl<'p> Compiler<'p> {
                 CF::Slot(j) => Box::new(move |f| f.f[d] = f.f[j]),
                 CF::Code(c) => Box::new(move |f| f.f[d] = c(f)),
             },
-            (Ty::Vec(_), Slot::F(d)) => self.vector(fi, e)?.store(d),
+            (Ty::Vec(_), Slot::F(d)) => self.vector_at(fi, e, Some(d))?.store(d),
             (Ty::Int, Slot::I(d)) => {
                 let c = self.int(fi, e)?.code();
                 Box::new(move |f| f.i[d] = c(f))
@@ -290,7 +286,28 @@ impl<'p> Compiler<'p> {
                     },
                 )
             }
-            Place::Index(_, index) => return self.assign_index(fi, local, local_ty, index, op, e),
+            Place::Index(_, index) => {
+                let n = local_ty.vec_dim().unwrap_or(0) as i64;
+                match index.kind {
+                    Expr::Int(k) if resolve_index(k, n).is_some() => {
+                        let k = resolve_index(k, n).unwrap_or(0) as u16;
+                        let base = self.fslot(fi, local) + k as usize;
+                        (
+                            Slot::F(base),
+                            TExpr {
+                                kind: Expr::Swizzle {
+                                    base: Box::new(whole),
+                                    start: k,
+                                    len: 1,
+                                },
+                                ty: Ty::Float,
+                                span: e.span,
+                            },
+                        )
+                    }
+                    _ => return self.assign_index(fi, local, local_ty, index, op, e),
+                }
+            }
         };
         let value = match op {
             None => e.clone(),
@@ -300,15 +317,32 @@ impl<'p> Compiler<'p> {
                 span: e.span,
             },
         };
-        let store = self.store_owned(fi, value, target)?;
+        self.store_stmt(fi, &value, target)
+    }
+
+    /// `store` as a statement, in one closure for the common float case.
+    fn store_stmt(&mut self, fi: usize, e: &TExpr, slot: Slot) -> R<S> {
+        if let (Ty::Float, Slot::F(d)) = (e.ty, slot) {
+            return Ok(match self.float(fi, e)? {
+                CF::Const(c) => s(move |f| {
+                    f.f[d] = c;
+                    Flow::Normal
+                }),
+                CF::Slot(j) => s(move |f| {
+                    f.f[d] = f.f[j];
+                    Flow::Normal
+                }),
+                CF::Code(c) => s(move |f| {
+                    f.f[d] = c(f);
+                    Flow::Normal
+                }),
+            });
+        }
+        let store = self.store(fi, e, slot)?;
         Ok(s(move |f| {
             store(f);
             Flow::Normal
         }))
-    }
-
-    fn store_owned(&mut self, fi: usize, e: TExpr, slot: Slot) -> R<V> {
-        self.store(fi, &e, slot)
     }
 
     fn assign_index(
@@ -355,9 +389,9 @@ impl<'p> Compiler<'p> {
     fn effect(&mut self, fi: usize, e: &TExpr) -> R<S> {
         Ok(match &e.kind {
             Expr::If(c, then, els) => {
-                let c = self.bool(fi, c)?.code();
+                let c = self.bool(fi, c)?;
                 let (a, b) = (self.block(fi, then)?, self.block(fi, els)?);
-                s(move |f| if c(f) { a(f) } else { b(f) })
+                s(move |f| if c.get(f) { a(f) } else { b(f) })
             }
             Expr::Block(b) => self.block(fi, b)?,
             Expr::Schema(i, args) => self.schema_effect(fi, *i, args, e.span)?,
@@ -487,7 +521,7 @@ impl<'p> Compiler<'p> {
                 match (ret, slot) {
                     (Slot::F(r), Slot::F(d)) => Box::new(move |f| {
                         setup(f);
-                        f.f.copy_within(r..r + n, d);
+                        f.copy(r, d, n);
                     }),
                     (Slot::I(r), Slot::I(d)) => Box::new(move |f| {
                         setup(f);
@@ -663,21 +697,19 @@ impl<'p> Compiler<'p> {
     pub(super) fn bool(&mut self, fi: usize, e: &TExpr) -> R<CB> {
         Ok(match &e.kind {
             Expr::Bool(b) => CB::Const(*b),
-            Expr::Local(l) => {
-                let at = self.islot(fi, *l);
-                CB::Code(Box::new(move |f| f.i[at] != 0))
-            }
+            Expr::Local(l) => CB::Slot(self.islot(fi, *l)),
             Expr::Not(x) => match self.bool(fi, x)? {
                 CB::Const(b) => CB::Const(!b),
+                CB::Slot(s) => CB::Code(Box::new(move |f| f.i[s] == 0)),
                 CB::Code(c) => CB::Code(Box::new(move |f| !c(f))),
             },
             Expr::And(a, b) => {
-                let (a, b) = (self.bool(fi, a)?.code(), self.bool(fi, b)?.code());
-                CB::Code(Box::new(move |f| a(f) && b(f)))
+                let (a, b) = (self.bool(fi, a)?, self.bool(fi, b)?);
+                CB::Code(Box::new(move |f| a.get(f) && b.get(f)))
             }
             Expr::Or(a, b) => {
-                let (a, b) = (self.bool(fi, a)?.code(), self.bool(fi, b)?.code());
-                CB::Code(Box::new(move |f| a(f) || b(f)))
+                let (a, b) = (self.bool(fi, a)?, self.bool(fi, b)?);
+                CB::Code(Box::new(move |f| a.get(f) || b.get(f)))
             }
             Expr::Binary(op, a, b) => match (a.ty, b.ty) {
                 (Ty::Float, Ty::Float) => {
@@ -710,6 +742,14 @@ impl<'p> Compiler<'p> {
     }
 
     pub(super) fn vector(&mut self, fi: usize, e: &TExpr) -> R<CV> {
+        self.vector_at(fi, e, None)
+    }
+
+    /// Compile a vector expression. Element-wise operations write straight
+    /// into `into` when given (each component is read before it is
+    /// written, so `v = v * 2.0` is safe); other forms may leave the value
+    /// elsewhere, and `CV::store` copies it.
+    fn vector_at(&mut self, fi: usize, e: &TExpr, into: Option<usize>) -> R<CV> {
         let n = e.ty.vec_dim().unwrap_or(0) as usize;
         Ok(match &e.kind {
             Expr::Local(l) => CV::at(self.fslot(fi, *l), n),
@@ -741,11 +781,11 @@ impl<'p> Compiler<'p> {
             }
             Expr::Neg(x) => {
                 let x = self.vector(fi, x)?;
-                let dst = self.alloc_f(n);
+                let dst = into.unwrap_or_else(|| self.alloc_f(n));
                 vector::map(x, dst, |v| -v)
             }
             Expr::Binary(op, a, b) => {
-                let dst = self.alloc_f(n);
+                let dst = into.unwrap_or_else(|| self.alloc_f(n));
                 match (a.ty, b.ty) {
                     (Ty::Vec(_), Ty::Vec(_)) => {
                         let a = self.vector_stable(fi, a, b)?;
@@ -767,7 +807,7 @@ impl<'p> Compiler<'p> {
             Expr::Swizzle { base, start, len } => {
                 self.vector(fi, base)?.slice(*start as usize, *len as usize)
             }
-            Expr::Builtin(b, args) => self.vector_builtin(fi, *b, args, n)?,
+            Expr::Builtin(b, args) => self.vector_builtin(fi, *b, args, n, into)?,
             Expr::If(..) | Expr::Block(_) | Expr::Call(..) | Expr::Schema(..) => {
                 let (code, at) = self.via_slot(fi, e)?;
                 CV {
@@ -806,10 +846,28 @@ impl<'p> Compiler<'p> {
         })
     }
 
-    fn vector_builtin(&mut self, fi: usize, b: Builtin, args: &[TExpr], n: usize) -> R<CV> {
-        let dst = self.alloc_f(n);
+    fn vector_builtin(
+        &mut self,
+        fi: usize,
+        b: Builtin,
+        args: &[TExpr],
+        n: usize,
+        into: Option<usize>,
+    ) -> R<CV> {
+        let direct = !matches!(b, Builtin::Vec3);
+        let dst = match into {
+            Some(d) if direct => d,
+            _ => self.alloc_f(n),
+        };
         Ok(match (b, args) {
-            (Builtin::Zeros, _) => CV::at(dst, n),
+            // A fresh temporary is never written, so it holds zeros; a
+            // given destination must be cleared each call.
+            (Builtin::Zeros, _) if into.is_none() => CV::at(dst, n),
+            (Builtin::Zeros, _) => CV {
+                base: dst,
+                n,
+                code: Some(Box::new(move |f| f.f[dst..dst + n].fill(0.0))),
+            },
             (Builtin::Vec3, [x, y, z]) => {
                 let cs = vec![self.float(fi, x)?, self.float(fi, y)?, self.float(fi, z)?];
                 vector::from_components(cs, dst)
@@ -858,7 +916,7 @@ impl<'p> Compiler<'p> {
             }
             for &(from, to, n) in &copies {
                 match (from, to) {
-                    (Slot::F(a), Slot::F(b)) => f.f.copy_within(a..a + n, b),
+                    (Slot::F(a), Slot::F(b)) => f.copy(a, b, n),
                     (Slot::I(a), Slot::I(b)) => f.i[b] = f.i[a],
                     _ => {}
                 }

@@ -60,11 +60,11 @@ impl CV {
         let (src, n) = (self.base, self.n);
         match self.code {
             None if src == dst => Box::new(|_| {}),
-            None => Box::new(move |f| f.f.copy_within(src..src + n, dst)),
+            None => Box::new(move |f| f.copy(src, dst, n)),
             Some(c) if src == dst => c,
             Some(c) => Box::new(move |f| {
                 c(f);
-                f.f.copy_within(src..src + n, dst);
+                f.copy(src, dst, n);
             }),
         }
     }
@@ -177,18 +177,14 @@ impl Operand {
     /// Code that makes the operand readable, and how to read component k.
     fn split(self) -> (Option<V>, Reader) {
         match self {
-            Operand::S(CF::Const(c)) => (None, Reader::Const(c)),
-            Operand::S(CF::Slot(s)) => (None, Reader::Slot(s)),
-            Operand::S(CF::Code(code)) => (None, Reader::Code(code)),
+            Operand::S(s) => (None, Reader::Scalar(s)),
             Operand::V(v) => (v.code, Reader::Vec(v.base)),
         }
     }
 }
 
 enum Reader {
-    Const(f64),
-    Slot(usize),
-    Code(F),
+    Scalar(CF),
     Vec(usize),
 }
 
@@ -197,9 +193,7 @@ impl Reader {
     #[inline(always)]
     fn prepare(&self, f: &mut Frame) -> f64 {
         match self {
-            Reader::Const(c) => *c,
-            Reader::Slot(s) => f.f[*s],
-            Reader::Code(c) => c(f),
+            Reader::Scalar(s) => s.get(f),
             Reader::Vec(_) => 0.0,
         }
     }
@@ -317,18 +311,28 @@ pub(crate) fn cross(a: CV, b: CV, dst: usize) -> CV {
     }
 }
 
-/// A vector from scalar components, into `dst`.
+/// A vector from scalar components, into `dst`. Components are all
+/// evaluated before any is written, so `v = [v.y, v.x, 0.0]` is safe.
 pub(crate) fn from_components(items: Vec<CF>, dst: usize) -> CV {
     let n = items.len();
-    let codes: Vec<F> = items.into_iter().map(CF::code).collect();
+    let code: V = match <[CF; 3]>::try_from(items) {
+        Ok([a, b, c]) => Box::new(move |f| {
+            let (x, y, z) = (a.get(f), b.get(f), c.get(f));
+            f.f[dst] = x;
+            f.f[dst + 1] = y;
+            f.f[dst + 2] = z;
+        }),
+        Err(items) => Box::new(move |f| {
+            let mut values = [0.0f64; crate::lang::types::MAX_VECTOR_DIM as usize];
+            for (v, c) in values.iter_mut().zip(&items) {
+                *v = c.get(f);
+            }
+            f.f[dst..dst + n].copy_from_slice(&values[..n]);
+        }),
+    };
     CV {
         base: dst,
         n,
-        code: Some(Box::new(move |f| {
-            for (k, c) in codes.iter().enumerate() {
-                let x = c(f);
-                f.f[dst + k] = x;
-            }
-        })),
+        code: Some(code),
     }
 }
