@@ -32,6 +32,13 @@ fn check_file(path: &Path, schema: &Schema) -> Result<Checked> {
             e.warnings,
         ),
         Err(lingo::runtime::RuntimeError::Extract(d)) => {
+            // Show only the start of an oversized file: the renderer prints
+            // whole lines.
+            let text = if text.len() > lingo::runtime::MAX_ANSWER_BYTES {
+                excerpt(&text)
+            } else {
+                text
+            };
             return Ok(Checked {
                 text,
                 offset: 0,
@@ -128,6 +135,15 @@ pub fn check(
     } else {
         ExitCode::from(1)
     })
+}
+
+fn excerpt(text: &str) -> String {
+    let mut end = 120.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let line_end = text[..end].find('\n').unwrap_or(end);
+    format!("{} …", &text[..line_end])
 }
 
 fn plural_warnings(n: usize) -> String {

@@ -51,6 +51,7 @@ pub fn lint(text: &str) -> Vec<Diagnostic> {
         );
     }
 
+    let parens = match_parens(&code, text);
     let first_on_line = |i: usize| i == 0 || code[i - 1].line != code[i].line;
     let mut i = 0;
     while i < code.len() {
@@ -175,7 +176,7 @@ pub fn lint(text: &str) -> Vec<Diagnostic> {
                         || matches!(s(&p), ")" | "]")
                 });
                 if !is_call {
-                    if let Some((close, has_comma)) = matching_paren(&code, i, text) {
+                    if let Some((close, has_comma)) = parens[i] {
                         if has_comma {
                             let span = Span::new(t.span.start, code[close].span.end);
                             out.push(
@@ -247,25 +248,32 @@ fn module_prefix(chain_text: &str, last: &str, chain: Span) -> Diagnostic {
     base.with_fix(format!("use {what}"), chain, replacement)
 }
 
-/// The token index of the `)` matching `code[open]`, and whether a comma
-/// stands directly inside.
-fn matching_paren(code: &[Token], open: usize, text: &str) -> Option<(usize, bool)> {
-    let mut depth = 0i32;
-    let mut comma = false;
-    for (j, t) in code.iter().enumerate().skip(open) {
+/// For each `(` token, the index of its matching `)` and whether a comma
+/// stands directly inside; one pass with a stack, so deeply nested input
+/// stays linear.
+fn match_parens(code: &[Token], text: &str) -> Vec<Option<(usize, bool)>> {
+    let mut out = vec![None; code.len()];
+    let mut stack: Vec<(usize, bool, bool)> = Vec::new(); // (token, is paren, comma seen)
+    for (j, t) in code.iter().enumerate() {
         match &text[t.span.range()] {
-            "(" | "[" | "{" | "#{" => depth += 1,
-            ")" | "]" | "}" => {
-                depth -= 1;
-                if depth == 0 {
-                    return (&text[t.span.range()] == ")").then_some((j, comma));
+            "(" => stack.push((j, true, false)),
+            "[" | "{" | "#{" => stack.push((j, false, false)),
+            "," => {
+                if let Some(top) = stack.last_mut() {
+                    top.2 = true;
                 }
             }
-            "," if depth == 1 => comma = true,
+            close @ (")" | "]" | "}") => {
+                if let Some((open, is_paren, comma)) = stack.pop() {
+                    if is_paren && close == ")" {
+                        out[open] = Some((j, comma));
+                    }
+                }
+            }
             _ => {}
         }
     }
-    None
+    out
 }
 
 fn missing_semicolons(text: &str, code: &[Token]) -> Vec<Diagnostic> {

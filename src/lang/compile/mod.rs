@@ -144,17 +144,29 @@ impl Frame {
         if src == dst {
             return;
         }
-        let (lo, hi) = (src.min(dst), src.max(dst) + n);
-        let window = &mut self.f[lo..hi];
-        let (s, d) = (src - lo, dst - lo);
-        if d < s {
-            for k in 0..n {
-                window[d + k] = window[s + k];
+        // Straight-line code: LLVM turns a copy loop back into `memmove`.
+        let f = &mut self.f;
+        match n {
+            1 => f[dst] = f[src],
+            2 => {
+                let (a, b) = (f[src], f[src + 1]);
+                f[dst] = a;
+                f[dst + 1] = b;
             }
-        } else {
-            for k in (0..n).rev() {
-                window[d + k] = window[s + k];
+            3 => {
+                let (a, b, c) = (f[src], f[src + 1], f[src + 2]);
+                f[dst] = a;
+                f[dst + 1] = b;
+                f[dst + 2] = c;
             }
+            4 => {
+                let (a, b, c, d) = (f[src], f[src + 1], f[src + 2], f[src + 3]);
+                f[dst] = a;
+                f[dst + 1] = b;
+                f[dst + 2] = c;
+                f[dst + 3] = d;
+            }
+            _ => f.copy_within(src..src + n, dst),
         }
     }
 

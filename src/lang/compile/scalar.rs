@@ -15,10 +15,13 @@ pub(crate) type I = Box<dyn Fn(&mut Frame) -> i64 + Send + Sync>;
 /// Compiled bool-valued code.
 pub(crate) type B = Box<dyn Fn(&mut Frame) -> bool + Send + Sync>;
 
-/// A compiled float expression.
+/// A compiled float expression. The leaf forms are evaluated in place
+/// by a `match`, which costs far less than a call through a closure.
 pub(crate) enum CF {
     Const(f64),
     Slot(usize),
+    /// `norm` of `n` slots starting here.
+    Norm(usize, usize),
     Code(F),
 }
 
@@ -29,11 +32,17 @@ pub(crate) enum CI {
     Code(I),
 }
 
-/// A compiled bool expression.
+/// A compiled bool expression: comparisons and logic over leaves are
+/// evaluated in place, so a condition like `held && norm(d) < 0.01` costs
+/// one call at most.
 pub(crate) enum CB {
     Const(bool),
     /// An integer slot holding 0 or 1.
     Slot(usize),
+    Cmp(BinOp, Box<CF>, Box<CF>),
+    Not(Box<CB>),
+    And(Box<CB>, Box<CB>),
+    Or(Box<CB>, Box<CB>),
     Code(B),
 }
 
@@ -43,6 +52,7 @@ impl CF {
             CF::Const(c) => Box::new(move |_| c),
             CF::Slot(s) => Box::new(move |f| f.f[s]),
             CF::Code(c) => c,
+            leaf => Box::new(move |f| leaf.get(f)),
         }
     }
 
@@ -52,6 +62,7 @@ impl CF {
         match self {
             CF::Const(c) => *c,
             CF::Slot(s) => f.f[*s],
+            CF::Norm(b, n) => crate::lang::builtins::norm(&f.f[*b..*b + *n]),
             CF::Code(c) => c(f),
         }
     }
@@ -61,6 +72,7 @@ impl CF {
             CF::Const(c) => CF::Const(op(c)),
             CF::Slot(s) => CF::Code(Box::new(move |f| op(f.f[s]))),
             CF::Code(c) => CF::Code(Box::new(move |f| op(c(f)))),
+            leaf => CF::Code(Box::new(move |f| op(leaf.get(f)))),
         }
     }
 }
@@ -89,22 +101,30 @@ impl CB {
             CB::Const(c) => Box::new(move |_| c),
             CB::Slot(s) => Box::new(move |f| f.i[s] != 0),
             CB::Code(c) => c,
+            tree => Box::new(move |f| tree.get(f)),
         }
     }
 
     /// Evaluate in place.
-    #[inline(always)]
     pub fn get(&self, f: &mut Frame) -> bool {
         match self {
             CB::Const(c) => *c,
             CB::Slot(s) => f.i[*s] != 0,
+            CB::Cmp(op, a, b) => {
+                let (x, y) = (a.get(f), b.get(f));
+                compare(*op, x, y)
+            }
+            CB::Not(x) => !x.get(f),
+            CB::And(a, b) => a.get(f) && b.get(f),
+            CB::Or(a, b) => a.get(f) || b.get(f),
             CB::Code(c) => c(f),
         }
     }
 }
 
-/// Build `$out` from two `CF` operands and a body over `$x`, `$y`,
-/// specialised on the nine combinations of operand shapes.
+/// Build `$out` from two `CF` operands and a body over `$x`, `$y`:
+/// constants fold, two-slot and slot-constant pairs get their own
+/// closures, anything else reads its operands in place.
 macro_rules! specialise {
     ($out:ident, $a:expr, $b:expr, |$x:ident, $y:ident| $body:expr) => {
         match ($a, $b) {
@@ -121,27 +141,9 @@ macro_rules! specialise {
                 let $y = f.f[j];
                 $body
             })),
-            (CF::Code(a), CF::Const($y)) => $out::Code(Box::new(move |f| {
-                let $x = a(f);
-                $body
-            })),
-            (CF::Const($x), CF::Code(b)) => $out::Code(Box::new(move |f| {
-                let $y = b(f);
-                $body
-            })),
-            (CF::Code(a), CF::Slot(j)) => $out::Code(Box::new(move |f| {
-                let $x = a(f);
-                let $y = f.f[j];
-                $body
-            })),
-            (CF::Slot(i), CF::Code(b)) => $out::Code(Box::new(move |f| {
-                let $x = f.f[i];
-                let $y = b(f);
-                $body
-            })),
-            (CF::Code(a), CF::Code(b)) => $out::Code(Box::new(move |f| {
-                let $x = a(f);
-                let $y = b(f);
+            (a, b) => $out::Code(Box::new(move |f| {
+                let $x = a.get(f);
+                let $y = b.get(f);
                 $body
             })),
         }
@@ -162,16 +164,24 @@ pub(crate) fn float_arith(op: BinOp, a: CF, b: CF) -> CF {
     }
 }
 
-/// `a op b` comparing floats.
+/// `a op b` comparing floats: an in-place comparison node.
 pub(crate) fn float_compare(op: BinOp, a: CF, b: CF) -> CB {
+    if let (CF::Const(x), CF::Const(y)) = (&a, &b) {
+        return CB::Const(compare(op, *x, *y));
+    }
+    CB::Cmp(op, Box::new(a), Box::new(b))
+}
+
+/// A float comparison.
+#[inline(always)]
+fn compare(op: BinOp, x: f64, y: f64) -> bool {
     match op {
-        BinOp::Lt => specialise!(CB, a, b, |x, y| x < y),
-        BinOp::Le => specialise!(CB, a, b, |x, y| x <= y),
-        BinOp::Gt => specialise!(CB, a, b, |x, y| x > y),
-        BinOp::Ge => specialise!(CB, a, b, |x, y| x >= y),
-        BinOp::Eq => specialise!(CB, a, b, |x, y| x == y),
-        BinOp::Ne => specialise!(CB, a, b, |x, y| x != y),
-        _ => unreachable!("arithmetic goes through float_arith"),
+        BinOp::Lt => x < y,
+        BinOp::Le => x <= y,
+        BinOp::Gt => x > y,
+        BinOp::Ge => x >= y,
+        BinOp::Eq => x == y,
+        _ => x != y,
     }
 }
 

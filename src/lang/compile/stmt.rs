@@ -239,6 +239,7 @@ impl<'p> Compiler<'p> {
                 CF::Const(c) => Box::new(move |f| f.f[d] = c),
                 CF::Slot(j) => Box::new(move |f| f.f[d] = f.f[j]),
                 CF::Code(c) => Box::new(move |f| f.f[d] = c(f)),
+                leaf => Box::new(move |f| f.f[d] = leaf.get(f)),
             },
             (Ty::Vec(_), Slot::F(d)) => self.vector_at(fi, e, Some(d))?.store(d),
             (Ty::Int, Slot::I(d)) => {
@@ -336,6 +337,10 @@ impl<'p> Compiler<'p> {
                     f.f[d] = c(f);
                     Flow::Normal
                 }),
+                leaf => s(move |f| {
+                    f.f[d] = leaf.get(f);
+                    Flow::Normal
+                }),
             });
         }
         let store = self.store(fi, e, slot)?;
@@ -388,10 +393,14 @@ impl<'p> Compiler<'p> {
     /// Code that evaluates `e` for its effects only.
     fn effect(&mut self, fi: usize, e: &TExpr) -> R<S> {
         Ok(match &e.kind {
-            Expr::If(c, then, els) => {
-                let c = self.bool(fi, c)?;
-                let (a, b) = (self.block(fi, then)?, self.block(fi, els)?);
-                s(move |f| if c.get(f) { a(f) } else { b(f) })
+            Expr::If(..) => {
+                let (arms, last) = if_chain(e);
+                let mut compiled = Vec::with_capacity(arms.len());
+                for (c, body) in arms {
+                    compiled.push((self.bool(fi, c)?, self.block(fi, body)?));
+                }
+                let last = self.block(fi, last)?;
+                branches(compiled, last)
             }
             Expr::Block(b) => self.block(fi, b)?,
             Expr::Schema(i, args) => self.schema_effect(fi, *i, args, e.span)?,
@@ -700,17 +709,10 @@ impl<'p> Compiler<'p> {
             Expr::Local(l) => CB::Slot(self.islot(fi, *l)),
             Expr::Not(x) => match self.bool(fi, x)? {
                 CB::Const(b) => CB::Const(!b),
-                CB::Slot(s) => CB::Code(Box::new(move |f| f.i[s] == 0)),
-                CB::Code(c) => CB::Code(Box::new(move |f| !c(f))),
+                other => CB::Not(Box::new(other)),
             },
-            Expr::And(a, b) => {
-                let (a, b) = (self.bool(fi, a)?, self.bool(fi, b)?);
-                CB::Code(Box::new(move |f| a.get(f) && b.get(f)))
-            }
-            Expr::Or(a, b) => {
-                let (a, b) = (self.bool(fi, a)?, self.bool(fi, b)?);
-                CB::Code(Box::new(move |f| a.get(f) || b.get(f)))
-            }
+            Expr::And(a, b) => CB::And(Box::new(self.bool(fi, a)?), Box::new(self.bool(fi, b)?)),
+            Expr::Or(a, b) => CB::Or(Box::new(self.bool(fi, a)?), Box::new(self.bool(fi, b)?)),
             Expr::Binary(op, a, b) => match (a.ty, b.ty) {
                 (Ty::Float, Ty::Float) => {
                     let (a, b) = (self.float(fi, a)?, self.float(fi, b)?);
@@ -1068,6 +1070,47 @@ fn target_ty(place: &Place, local_ty: Ty) -> Ty {
 fn resolve_index(i: i64, n: i64) -> Option<usize> {
     let k = if i < 0 { i + n } else { i };
     (0..n).contains(&k).then_some(k as usize)
+}
+
+/// The arms of an `if / else if / ... / else` chain and its final block.
+fn if_chain(e: &TExpr) -> (Vec<(&TExpr, &Block)>, &Block) {
+    static EMPTY: Block = Block {
+        stmts: Vec::new(),
+        tail: None,
+    };
+    let mut arms = Vec::new();
+    let mut cur = e;
+    loop {
+        let Expr::If(c, then, els) = &cur.kind else {
+            return (arms, &EMPTY);
+        };
+        arms.push((&**c, &**then));
+        let next = match (els.stmts.as_slice(), &els.tail) {
+            ([], Some(t)) if matches!(t.kind, Expr::If(..)) => Some(t),
+            ([Stmt::Expr(t)], None) if matches!(t.kind, Expr::If(..)) => Some(t),
+            _ => None,
+        };
+        match next {
+            Some(t) => cur = t,
+            None => return (arms, els),
+        }
+    }
+}
+
+/// One closure for a whole chain: conditions are tested in order in place.
+fn branches(mut arms: Vec<(CB, S)>, last: S) -> S {
+    if arms.len() == 1 {
+        let (c, a) = arms.pop().expect("one arm");
+        return s(move |f| if c.get(f) { a(f) } else { last(f) });
+    }
+    s(move |f| {
+        for (c, body) in &arms {
+            if c.get(f) {
+                return body(f);
+            }
+        }
+        last(f)
+    })
 }
 
 fn sequence(mut stmts: Vec<S>) -> S {

@@ -254,7 +254,7 @@ pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize
 pub(crate) fn norm(a: CV) -> CF {
     let (n, ab) = (a.n, a.base);
     match a.code {
-        None => CF::Code(Box::new(move |f| builtins::norm(&f.f[ab..ab + n]))),
+        None => CF::Norm(ab, n),
         Some(c) => CF::Code(Box::new(move |f| {
             c(f);
             builtins::norm(&f.f[ab..ab + n])
