@@ -135,9 +135,7 @@ impl Controller {
         }
         for &(at, slot, ty) in &self.binding {
             match (slot, ty) {
-                (Slot::F(s), Ty::Vec(n)) => {
-                    self.frame.f[s..s + n as usize].copy_from_slice(&inputs[at..at + n as usize])
-                }
+                (Slot::F(s), Ty::Vec(n)) => self.frame.load(s, &inputs[at..at + n as usize]),
                 (Slot::F(s), _) => self.frame.f[s] = inputs[at],
                 (Slot::I(s), Ty::Bool) => self.frame.i[s] = i64::from(inputs[at] != 0.0),
                 (Slot::I(s), _) => self.frame.i[s] = inputs[at] as i64,
@@ -146,11 +144,7 @@ impl Controller {
         }
         self.code.run(&mut self.frame)?;
         match self.out.0 {
-            Slot::F(s) => {
-                for (o, x) in out.iter_mut().zip(&self.frame.f[s..s + width]) {
-                    *o = *x;
-                }
-            }
+            Slot::F(s) => self.frame.store_into(s, out),
             Slot::I(s) => out[0] = self.frame.i[s] as f64,
             Slot::None => {}
         }

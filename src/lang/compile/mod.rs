@@ -170,6 +170,47 @@ impl Frame {
         }
     }
 
+    /// Write `values` into the slots from `dst` (straight-line for robot
+    /// vector sizes, for the same reason as `copy`).
+    #[inline]
+    pub(crate) fn load(&mut self, dst: usize, values: &[f64]) {
+        let f = &mut self.f[dst..dst + values.len()];
+        match (f, values) {
+            ([a, b, c], [x, y, z]) => {
+                *a = *x;
+                *b = *y;
+                *c = *z;
+            }
+            ([a, b, c, d], [x, y, z, w]) => {
+                *a = *x;
+                *b = *y;
+                *c = *z;
+                *d = *w;
+            }
+            (f, values) => f.copy_from_slice(values),
+        }
+    }
+
+    /// Read the slots from `src` into `out`.
+    #[inline]
+    pub(crate) fn store_into(&self, src: usize, out: &mut [f64]) {
+        let f = &self.f[src..src + out.len()];
+        match (out, f) {
+            ([a, b, c], [x, y, z]) => {
+                *a = *x;
+                *b = *y;
+                *c = *z;
+            }
+            ([a, b, c, d], [x, y, z, w]) => {
+                *a = *x;
+                *b = *y;
+                *c = *z;
+                *d = *w;
+            }
+            (out, f) => out.copy_from_slice(f),
+        }
+    }
+
     pub(crate) fn fail(&mut self, e: ExecError) {
         if self.err.is_none() {
             self.err = Some(e);

@@ -80,16 +80,19 @@ impl<'p> Compiler<'p> {
     /// Give every local and return value of every function its slots.
     pub fn layout(&mut self) {
         for f in &self.program.functions {
-            let slots: Vec<Slot> = f
-                .locals
-                .iter()
-                .map(|l| l.ty)
-                .collect::<Vec<_>>()
-                .into_iter()
-                .map(|t| self.alloc(t))
-                .collect();
+            let types: Vec<Ty> = f.locals.iter().map(|l| l.ty).collect();
+            let slots: Vec<Slot> = types.into_iter().map(|t| self.alloc(t)).collect();
+            // `... out }` with no `return`: the result lives where `out` does.
+            let r = match returned_local(f) {
+                Some(l)
+                    if matches!(slots[l.0 as usize], Slot::F(_))
+                        && f.locals[l.0 as usize].ty == f.ret =>
+                {
+                    slots[l.0 as usize]
+                }
+                _ => self.alloc(f.ret),
+            };
             self.locals.push(slots);
-            let r = self.alloc(f.ret);
             self.rets.push(r);
         }
     }
@@ -161,11 +164,14 @@ impl<'p> Compiler<'p> {
             Expr::Block(inner) => self.body_block(fi, inner, ret),
             _ if ret == Slot::None => self.effect(fi, t),
             _ => {
-                let store = self.store(fi, t, ret)?;
-                Ok(s(move |f| {
-                    store(f);
-                    Flow::Normal
-                }))
+                // A function returning the local it built needs no copy:
+                // the layout gave both the same slots.
+                if let (Expr::Local(l), Slot::F(r)) = (&t.kind, ret) {
+                    if self.local_slot(fi, *l) == Slot::F(r) {
+                        return Ok(s(|_| Flow::Normal));
+                    }
+                }
+                Ok(Arc::from(self.store(fi, t, ret)?))
             }
         }
     }
@@ -236,25 +242,41 @@ impl<'p> Compiler<'p> {
     fn store(&mut self, fi: usize, e: &TExpr, slot: Slot) -> R<V> {
         Ok(match (e.ty, slot) {
             (Ty::Float, Slot::F(d)) => match self.float(fi, e)? {
-                CF::Const(c) => Box::new(move |f| f.f[d] = c),
-                CF::Slot(j) => Box::new(move |f| f.f[d] = f.f[j]),
-                CF::Code(c) => Box::new(move |f| f.f[d] = c(f)),
-                leaf => Box::new(move |f| f.f[d] = leaf.get(f)),
+                CF::Const(c) => Box::new(move |f| {
+                    f.f[d] = c;
+                    Flow::Normal
+                }),
+                CF::Slot(j) => Box::new(move |f| {
+                    f.f[d] = f.f[j];
+                    Flow::Normal
+                }),
+                CF::Code(c) => Box::new(move |f| {
+                    f.f[d] = c(f);
+                    Flow::Normal
+                }),
+                leaf => Box::new(move |f| {
+                    f.f[d] = leaf.get(f);
+                    Flow::Normal
+                }),
             },
             (Ty::Vec(_), Slot::F(d)) => self.vector_at(fi, e, Some(d))?.store(d),
             (Ty::Int, Slot::I(d)) => {
                 let c = self.int(fi, e)?.code();
-                Box::new(move |f| f.i[d] = c(f))
+                Box::new(move |f| {
+                    f.i[d] = c(f);
+                    Flow::Normal
+                })
             }
             (Ty::Bool, Slot::I(d)) => {
                 let c = self.bool(fi, e)?.code();
-                Box::new(move |f| f.i[d] = i64::from(c(f)))
+                Box::new(move |f| {
+                    f.i[d] = i64::from(c(f));
+                    Flow::Normal
+                })
             }
             _ => {
                 let eff = self.effect(fi, e)?;
-                Box::new(move |f| {
-                    eff(f);
-                })
+                Box::new(move |f| eff(f))
             }
         })
     }
@@ -343,11 +365,7 @@ impl<'p> Compiler<'p> {
                 }),
             });
         }
-        let store = self.store(fi, e, slot)?;
-        Ok(s(move |f| {
-            store(f);
-            Flow::Normal
-        }))
+        Ok(Arc::from(self.store(fi, e, slot)?))
     }
 
     fn assign_index(
@@ -505,10 +523,10 @@ impl<'p> Compiler<'p> {
                 Box::new(move |f| {
                     if c(f) {
                         ts(f);
-                        tw(f);
+                        tw(f)
                     } else {
                         es(f);
-                        ew(f);
+                        ew(f)
                     }
                 })
             }
@@ -517,7 +535,7 @@ impl<'p> Compiler<'p> {
                 let w = self.store(fi, bt, slot)?;
                 Box::new(move |f| {
                     bs(f);
-                    w(f);
+                    w(f)
                 })
             }
             Expr::Call(callee, args) => {
@@ -531,10 +549,12 @@ impl<'p> Compiler<'p> {
                     (Slot::F(r), Slot::F(d)) => Box::new(move |f| {
                         setup(f);
                         f.copy(r, d, n);
+                        Flow::Normal
                     }),
                     (Slot::I(r), Slot::I(d)) => Box::new(move |f| {
                         setup(f);
                         f.i[d] = f.i[r];
+                        Flow::Normal
                     }),
                     _ => return Err(unsupported("this call", e)),
                 }
@@ -868,7 +888,12 @@ impl<'p> Compiler<'p> {
             (Builtin::Zeros, _) => CV {
                 base: dst,
                 n,
-                code: Some(Box::new(move |f| f.f[dst..dst + n].fill(0.0))),
+                code: Some(vector::v(move |f| {
+                    // A loop, not `fill`: LLVM would call `memset` for 4 slots.
+                    for k in 0..n {
+                        f.f[dst + k] = std::hint::black_box(0.0);
+                    }
+                })),
             },
             (Builtin::Vec3, [x, y, z]) => {
                 let cs = vec![self.float(fi, x)?, self.float(fi, y)?, self.float(fi, z)?];
@@ -991,6 +1016,7 @@ impl<'p> Compiler<'p> {
                     _ => {}
                 },
             }
+            Flow::Normal
         }))
     }
 
@@ -1063,6 +1089,39 @@ fn target_ty(place: &Place, local_ty: Ty) -> Ty {
         Place::Swizzle(_, _, 1) | Place::Index(..) => Ty::Float,
         Place::Swizzle(_, _, len) => Ty::Vec(*len),
     }
+}
+
+/// The local a function yields, when its body ends in that local and it
+/// has no `return` anywhere.
+fn returned_local(f: &crate::lang::ir::Function) -> Option<LocalId> {
+    let Some(TExpr {
+        kind: Expr::Local(l),
+        ..
+    }) = &f.body.tail
+    else {
+        return None;
+    };
+    let mut returns = false;
+    fn scan(b: &Block, found: &mut bool) {
+        for st in &b.stmts {
+            match st {
+                Stmt::Return(_) => *found = true,
+                Stmt::For { body, .. } => scan(body, found),
+                _ => {}
+            }
+        }
+    }
+    scan(&f.body, &mut returns);
+    crate::lang::ir::visit_exprs(&f.body, &mut |e| {
+        if let Expr::If(_, t, x) = &e.kind {
+            scan(t, &mut returns);
+            scan(x, &mut returns);
+        }
+        if let Expr::Block(b) = &e.kind {
+            scan(b, &mut returns);
+        }
+    });
+    (!returns).then_some(*l)
 }
 
 /// Rhai's index rule: negative counts from the end.

@@ -2,12 +2,21 @@
 //! `base`; reading a variable or a `.xyz` of it needs no code at all.
 
 use super::scalar::{CF, F};
-use super::Frame;
+use super::{Flow, Frame};
 use crate::lang::builtins::{self, UnaryFn};
 use crate::lang::ir::BinOp;
 
 /// Code writing a vector into its destination slots.
-pub(crate) type V = Box<dyn Fn(&mut Frame) + Send + Sync>;
+pub(crate) type V = Box<dyn Fn(&mut Frame) -> Flow + Send + Sync>;
+
+/// Wrap a closure that writes a value as statement-shaped code. Generic,
+/// so `body` is inlined: no extra call.
+pub(crate) fn v(body: impl Fn(&mut Frame) + Send + Sync + 'static) -> V {
+    Box::new(move |f| {
+        body(f);
+        Flow::Normal
+    })
+}
 
 /// A compiled vector expression: after `code` runs (if any), the value is
 /// in `f[base .. base + n]`.
@@ -59,10 +68,10 @@ impl CV {
     pub fn store(self, dst: usize) -> V {
         let (src, n) = (self.base, self.n);
         match self.code {
-            None if src == dst => Box::new(|_| {}),
-            None => Box::new(move |f| f.copy(src, dst, n)),
+            None if src == dst => v(|_: &mut Frame| {}),
+            None => v(move |f: &mut Frame| f.copy(src, dst, n)),
             Some(c) if src == dst => c,
-            Some(c) => Box::new(move |f| {
+            Some(c) => v(move |f: &mut Frame| {
                 c(f);
                 f.copy(src, dst, n);
             }),
@@ -74,14 +83,14 @@ macro_rules! elementwise {
     ($a:ident, $b:ident, $dst:ident, $n:ident, |$x:ident, $y:ident| $body:expr) => {{
         let (ab, bb) = ($a.base, $b.base);
         let (ac, bc) = ($a.code, $b.code);
-        Box::new(move |f: &mut Frame| {
+        v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             CV::eval(&bc, f);
             for k in 0..$n {
                 let ($x, $y) = (f.f[ab + k], f.f[bb + k]);
                 f.f[$dst + k] = $body;
             }
-        }) as V
+        })
     }};
 }
 
@@ -89,23 +98,23 @@ macro_rules! with_scalar {
     ($a:ident, $s:ident, $dst:ident, $n:ident, |$x:ident, $y:ident| $body:expr) => {{
         let (ab, ac) = ($a.base, $a.code);
         match $s {
-            CF::Const($y) => Box::new(move |f: &mut Frame| {
+            CF::Const($y) => v(move |f: &mut Frame| {
                 CV::eval(&ac, f);
                 for k in 0..$n {
                     let $x = f.f[ab + k];
                     f.f[$dst + k] = $body;
                 }
-            }) as V,
+            }),
             other => {
                 let s: F = other.code();
-                Box::new(move |f: &mut Frame| {
+                v(move |f: &mut Frame| {
                     CV::eval(&ac, f);
                     let $y = s(f);
                     for k in 0..$n {
                         let $x = f.f[ab + k];
                         f.f[$dst + k] = $body;
                     }
-                }) as V
+                })
             }
         }
     }};
@@ -153,7 +162,7 @@ pub(crate) fn map(a: CV, dst: usize, op: impl Fn(f64) -> f64 + Send + Sync + 'st
     CV {
         base: dst,
         n,
-        code: Some(Box::new(move |f| {
+        code: Some(v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             for k in 0..n {
                 f.f[dst + k] = op(f.f[ab + k]);
@@ -215,7 +224,7 @@ pub(crate) fn clip(a: CV, lo: Operand, hi: Operand, dst: usize) -> CV {
     CV {
         base: dst,
         n,
-        code: Some(Box::new(move |f| {
+        code: Some(v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             CV::eval(&lc, f);
             CV::eval(&hc, f);
@@ -239,7 +248,7 @@ pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize
     CV {
         base: dst,
         n,
-        code: Some(Box::new(move |f| {
+        code: Some(v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             CV::eval(&bc, f);
             let (x, y) = (a.prepare(f), b.prepare(f));
@@ -282,7 +291,7 @@ pub(crate) fn normalize(a: CV, dst: usize) -> CV {
     CV {
         base: dst,
         n,
-        code: Some(Box::new(move |f| {
+        code: Some(v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             let len = builtins::norm(&f.f[ab..ab + n]);
             for k in 0..n {
@@ -299,7 +308,7 @@ pub(crate) fn cross(a: CV, b: CV, dst: usize) -> CV {
     CV {
         base: dst,
         n: 3,
-        code: Some(Box::new(move |f| {
+        code: Some(v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             CV::eval(&bc, f);
             let (a0, a1, a2) = (f.f[ab], f.f[ab + 1], f.f[ab + 2]);
@@ -316,13 +325,13 @@ pub(crate) fn cross(a: CV, b: CV, dst: usize) -> CV {
 pub(crate) fn from_components(items: Vec<CF>, dst: usize) -> CV {
     let n = items.len();
     let code: V = match <[CF; 3]>::try_from(items) {
-        Ok([a, b, c]) => Box::new(move |f| {
+        Ok([a, b, c]) => v(move |f: &mut Frame| {
             let (x, y, z) = (a.get(f), b.get(f), c.get(f));
             f.f[dst] = x;
             f.f[dst + 1] = y;
             f.f[dst + 2] = z;
         }),
-        Err(items) => Box::new(move |f| {
+        Err(items) => v(move |f: &mut Frame| {
             let mut values = [0.0f64; crate::lang::types::MAX_VECTOR_DIM as usize];
             for (v, c) in values.iter_mut().zip(&items) {
                 *v = c.get(f);
