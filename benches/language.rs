@@ -164,38 +164,41 @@ fn main() {
 
     let n = raw.len();
     let mut out = [0.0; 4];
-    let t_plain = time(2_000_000, 9, |i| {
-        let s = &raw[i % n];
-        black_box(plain_rust(
-            black_box(s[0..3].try_into().unwrap()),
-            black_box(s[3..6].try_into().unwrap()),
-            black_box(s[6]),
-            black_box(s[7..10].try_into().unwrap()),
-            black_box(s[10..13].try_into().unwrap()),
-        ));
-    });
-    let t_compiled = time(1_000_000, 9, |i| {
-        compiled
-            .act_flat(black_box(&flat[i % n]), &mut out)
-            .unwrap();
-        black_box(&out);
-    });
-    let t_rhai = time(5_000, 9, |i| {
-        black_box(reference.call(black_box(&inputs[i % n])).unwrap());
-    });
+    // Rounds interleave the three so each round's ratios compare runs made
+    // under the same machine conditions; medians are reported.
+    let (mut plain, mut fast, mut slow) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..11 {
+        plain.push(time(400_000, 3, |i| {
+            let s = &raw[i % n];
+            black_box(plain_rust(
+                black_box(s[0..3].try_into().unwrap()),
+                black_box(s[3..6].try_into().unwrap()),
+                black_box(s[6]),
+                black_box(s[7..10].try_into().unwrap()),
+                black_box(s[10..13].try_into().unwrap()),
+            ));
+        }));
+        fast.push(time(100_000, 3, |i| {
+            compiled
+                .act_flat(black_box(&flat[i % n]), &mut out)
+                .unwrap();
+            black_box(&out);
+        }));
+        slow.push(time(1_000, 3, |i| {
+            black_box(reference.call(black_box(&inputs[i % n])).unwrap());
+        }));
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(|a, b| a.total_cmp(b));
+        v[v.len() / 2]
+    };
+    let ratio_fast: Vec<f64> = fast.iter().zip(&plain).map(|(a, b)| a / b).collect();
+    let ratio_slow: Vec<f64> = slow.iter().zip(&fast).map(|(a, b)| a / b).collect();
+    let (t_plain, t_compiled, t_rhai) = (median(plain), median(fast), median(slow));
+    let (r_fast, r_slow) = (median(ratio_fast), median(ratio_slow));
 
-    println!("pick-and-place controller, one call (median of 9 batches):");
+    println!("pick-and-place controller, one call (medians over 11 interleaved rounds):");
     println!("  plain Rust          {t_plain:>10.1} ns/call");
-    println!(
-        "  lingo compiled      {t_compiled:>10.1} ns/call   {:>6.2}x plain Rust",
-        t_compiled / t_plain
-    );
-    println!(
-        "  Rhai evaluator      {t_rhai:>10.1} ns/call   {:>6.0}x plain Rust",
-        t_rhai / t_plain
-    );
-    println!(
-        "  compiled is {:.0}x faster than Rhai's evaluator",
-        t_rhai / t_compiled
-    );
+    println!("  lingo compiled      {t_compiled:>10.1} ns/call   {r_fast:>6.2}x plain Rust (target <= 5x)");
+    println!("  Rhai evaluator      {t_rhai:>10.1} ns/call   {r_slow:>6.0}x lingo compiled (target >= 100x)");
 }

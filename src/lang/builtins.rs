@@ -174,17 +174,23 @@ pub fn fmax(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Euclidean norm, summed left to right (both paths sum in this order).
+/// Euclidean norm: the square root of [`sum_squares`].
 #[inline]
 pub fn norm(v: &[f64]) -> f64 {
+    sum_squares(v).sqrt()
+}
+
+/// Sum of squares, left to right (both execution paths sum in this order).
+#[inline]
+pub fn sum_squares(v: &[f64]) -> f64 {
     // Fixed-size arms let the compiler unroll the common robot vectors;
     // `0.0 + a == a` for the non-negative squares, so every arm sums
     // exactly as the general one does.
     match *v {
-        [x, y] => (x * x + y * y).sqrt(),
-        [x, y, z] => (x * x + y * y + z * z).sqrt(),
-        [x, y, z, w] => (x * x + y * y + z * z + w * w).sqrt(),
-        _ => v.iter().map(|x| x * x).sum::<f64>().sqrt(),
+        [x, y] => x * x + y * y,
+        [x, y, z] => x * x + y * y + z * z,
+        [x, y, z, w] => x * x + y * y + z * z + w * w,
+        _ => v.iter().map(|x| x * x).sum::<f64>(),
     }
 }
 

@@ -132,7 +132,8 @@ pub enum CompileError {
 pub struct Frame {
     pub(crate) f: Box<[f64]>,
     pub(crate) i: Box<[i64]>,
-    pub(crate) err: Option<ExecError>,
+    /// Boxed so that clearing it each call writes one word.
+    pub(crate) err: Option<Box<ExecError>>,
     pub(crate) calls: Vec<RecordedCall>,
 }
 
@@ -213,7 +214,7 @@ impl Frame {
 
     pub(crate) fn fail(&mut self, e: ExecError) {
         if self.err.is_none() {
-            self.err = Some(e);
+            self.err = Some(Box::new(e));
         }
     }
 }
@@ -272,7 +273,7 @@ impl Compiled {
         (self.entry)(frame);
         match frame.err.take() {
             None => Ok(()),
-            Some(e) => Err(e),
+            Some(e) => Err(*e),
         }
     }
 

@@ -40,6 +40,10 @@ pub(crate) enum CB {
     /// An integer slot holding 0 or 1.
     Slot(usize),
     Cmp(BinOp, Box<CF>, Box<CF>),
+    /// A slot compared with a constant.
+    SlotCmp(BinOp, usize, f64),
+    /// `norm` of slots compared with a constant, without the square root.
+    NormCmp(usize, usize, NormTest),
     Not(Box<CB>),
     And(Box<CB>, Box<CB>),
     Or(Box<CB>, Box<CB>),
@@ -114,6 +118,8 @@ impl CB {
                 let (x, y) = (a.get(f), b.get(f));
                 compare(*op, x, y)
             }
+            CB::SlotCmp(op, s, c) => compare(*op, f.f[*s], *c),
+            CB::NormCmp(b, n, test) => test.holds(crate::lang::builtins::sum_squares(&f.f[*b..*b + *n])),
             CB::Not(x) => !x.get(f),
             CB::And(a, b) => a.get(f) && b.get(f),
             CB::Or(a, b) => a.get(f) || b.get(f),
@@ -166,10 +172,99 @@ pub(crate) fn float_arith(op: BinOp, a: CF, b: CF) -> CF {
 
 /// `a op b` comparing floats: an in-place comparison node.
 pub(crate) fn float_compare(op: BinOp, a: CF, b: CF) -> CB {
-    if let (CF::Const(x), CF::Const(y)) = (&a, &b) {
-        return CB::Const(compare(op, *x, *y));
+    match (a, b) {
+        (CF::Const(x), CF::Const(y)) => CB::Const(compare(op, x, y)),
+        (CF::Slot(s), CF::Const(c)) => CB::SlotCmp(op, s, c),
+        (CF::Const(c), CF::Slot(s)) => CB::SlotCmp(flip(op), s, c),
+        (CF::Norm(b, n), CF::Const(c)) => match NormTest::new(op, c) {
+            Some(t) => CB::NormCmp(b, n, t),
+            None => CB::Cmp(op, Box::new(CF::Norm(b, n)), Box::new(CF::Const(c))),
+        },
+        (CF::Const(c), CF::Norm(b, n)) => match NormTest::new(flip(op), c) {
+            Some(t) => CB::NormCmp(b, n, t),
+            None => CB::Cmp(op, Box::new(CF::Const(c)), Box::new(CF::Norm(b, n))),
+        },
+        (a, b) => CB::Cmp(op, Box::new(a), Box::new(b)),
     }
-    CB::Cmp(op, Box::new(a), Box::new(b))
+}
+
+/// `c op x` as `x op' c`.
+fn flip(op: BinOp) -> BinOp {
+    match op {
+        BinOp::Lt => BinOp::Gt,
+        BinOp::Le => BinOp::Ge,
+        BinOp::Gt => BinOp::Lt,
+        BinOp::Ge => BinOp::Le,
+        other => other,
+    }
+}
+
+/// `sqrt(s) op c` decided on `s` alone, exactly.
+///
+/// `sqrt` is correctly rounded and monotone, so for a constant `c` the set
+/// of `s >= 0` with `sqrt(s) <= c` is an interval `[0, t]`, and `t` can be
+/// found once by bisecting over the ordered bit patterns of non-negative
+/// doubles. The sum of squares is computed exactly as `norm` computes it,
+/// so the outcome is bit-for-bit the one the square root would give.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum NormTest {
+    /// `s > t`
+    Above(f64),
+    /// `s <= t`
+    AtMost(f64),
+    /// The comparison has this value for every number `s` (false for NaN).
+    Always(bool),
+}
+
+impl NormTest {
+    fn new(op: BinOp, c: f64) -> Option<NormTest> {
+        if c.is_nan() {
+            return None;
+        }
+        let largest = |p: &dyn Fn(f64) -> bool| -> Option<f64> {
+            // Largest non-negative double `s` with `p(s)`, for `p` true on
+            // an initial interval.
+            if !p(0.0) {
+                return None;
+            }
+            let (mut lo, mut hi) = (0u64, f64::INFINITY.to_bits());
+            if p(f64::INFINITY) {
+                return Some(f64::INFINITY);
+            }
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if p(f64::from_bits(mid)) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            Some(f64::from_bits(lo))
+        };
+        Some(match op {
+            BinOp::Gt | BinOp::Le => match largest(&|s: f64| s.sqrt() <= c) {
+                Some(t) if op == BinOp::Gt => NormTest::Above(t),
+                Some(t) => NormTest::AtMost(t),
+                None => NormTest::Always(op == BinOp::Gt),
+            },
+            BinOp::Lt | BinOp::Ge => match largest(&|s: f64| s.sqrt() < c) {
+                // `sqrt(s) < c` exactly for `s <= t`.
+                Some(t) if op == BinOp::Lt => NormTest::AtMost(t),
+                Some(t) => NormTest::Above(t),
+                None => NormTest::Always(op == BinOp::Ge),
+            },
+            _ => return None,
+        })
+    }
+
+    #[inline(always)]
+    fn holds(self, s: f64) -> bool {
+        match self {
+            NormTest::Above(t) => s > t,
+            NormTest::AtMost(t) => s <= t,
+            NormTest::Always(b) => b && !s.is_nan(),
+        }
+    }
 }
 
 /// A float comparison.
@@ -241,5 +336,42 @@ pub(crate) fn int_compare(op: BinOp, a: CI, b: CI) -> CB {
         BinOp::Eq => cmp!(==),
         BinOp::Ne => cmp!(!=),
         _ => unreachable!(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The square-root-free comparison agrees with `sqrt(s) op c` for every
+    /// `s`, in particular on both sides of each threshold.
+    #[test]
+    fn norm_tests_are_exact() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut constants = vec![0.0, -0.0, -1.0, 1e-9, 0.01, 0.015, 0.02, 0.05, 0.1, 0.5, 1.0, 3.0, 1e300, f64::INFINITY, f64::MIN_POSITIVE];
+        for _ in 0..200 {
+            constants.push(f64::from_bits(next() >> 2)); // random non-negative doubles
+        }
+        for &c in &constants {
+            for op in [BinOp::Lt, BinOp::Le, BinOp::Gt, BinOp::Ge] {
+                let test = NormTest::new(op, c).expect("non-NaN constant");
+                let mut samples = vec![0.0, f64::INFINITY, f64::NAN, f64::MIN_POSITIVE, c * c];
+                if let NormTest::Above(t) | NormTest::AtMost(t) = test {
+                    samples.extend([t, t.next_up(), t.next_down(), (c * c).next_up(), (c * c).next_down()]);
+                }
+                for _ in 0..200 {
+                    samples.push(f64::from_bits(next() >> 2));
+                }
+                for s in samples.into_iter().filter(|s| s.is_nan() || *s >= 0.0) {
+                    assert_eq!(test.holds(s), compare(op, s.sqrt(), c), "sqrt({s:e}) {op:?} {c:e} via {test:?}");
+                }
+            }
+        }
     }
 }

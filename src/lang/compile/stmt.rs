@@ -268,9 +268,9 @@ impl<'p> Compiler<'p> {
                 })
             }
             (Ty::Bool, Slot::I(d)) => {
-                let c = self.bool(fi, e)?.code();
+                let c = self.bool(fi, e)?;
                 Box::new(move |f| {
-                    f.i[d] = i64::from(c(f));
+                    f.i[d] = i64::from(c.get(f));
                     Flow::Normal
                 })
             }
@@ -597,6 +597,15 @@ impl<'p> Compiler<'p> {
 
     fn float_builtin(&mut self, fi: usize, b: Builtin, args: &[TExpr]) -> R<CF> {
         Ok(match (b, args) {
+            // `norm([a, b, c])`: straight from the components, no vector.
+            (Builtin::Norm, [TExpr { kind: Expr::VecLit(items), .. }]) if items.len() == 3 => {
+                let [a, b, c] = [&items[0], &items[1], &items[2]];
+                let (a, b, c) = (self.float(fi, a)?, self.float(fi, b)?, self.float(fi, c)?);
+                CF::Code(Box::new(move |f| {
+                    let (x, y, z) = (a.get(f), b.get(f), c.get(f));
+                    builtins::norm(&[x, y, z])
+                }))
+            }
             (Builtin::Norm, [v]) => vector::norm(self.vector(fi, v)?),
             (Builtin::Dot, [a, b]) => {
                 let (a, b) = (self.vector(fi, a)?, self.vector(fi, b)?);
@@ -1173,9 +1182,29 @@ fn branches(mut arms: Vec<(CB, S)>, last: S) -> S {
 }
 
 fn sequence(mut stmts: Vec<S>) -> S {
+    // Short sequences get their own closures: no loop, no vector.
+    macro_rules! run {
+        ($f:ident, $($st:ident),*) => {{
+            $(
+                let flow = $st($f);
+                if flow != Flow::Normal {
+                    return flow;
+                }
+            )*
+            Flow::Normal
+        }};
+    }
     match stmts.len() {
         0 => s(|_| Flow::Normal),
         1 => stmts.pop().unwrap_or_else(|| s(|_| Flow::Normal)),
+        2 => {
+            let (b, a) = (stmts.pop().expect("2"), stmts.pop().expect("2"));
+            s(move |f| run!(f, a, b))
+        }
+        3 => {
+            let (c, b, a) = (stmts.pop().expect("3"), stmts.pop().expect("3"), stmts.pop().expect("3"));
+            s(move |f| run!(f, a, b, c))
+        }
         _ => s(move |f| {
             for st in &stmts {
                 let flow = st(f);

@@ -1,7 +1,7 @@
 //! Vector code. A compiled vector is code that leaves `n` components at
 //! `base`; reading a variable or a `.xyz` of it needs no code at all.
 
-use super::scalar::{CF, F};
+use super::scalar::CF;
 use super::{Flow, Frame};
 use crate::lang::builtins::{self, UnaryFn};
 use crate::lang::ir::BinOp;
@@ -79,6 +79,47 @@ impl CV {
     }
 }
 
+/// `dst[k] = op(a[k], b[k])`. Robot vectors are mostly 3-vectors: that
+/// size reads both operands with one bounds check each and unrolls.
+/// Every component is read before any is written, so `dst` may alias.
+#[inline(always)]
+fn zip_into(f: &mut Frame, a: usize, b: usize, dst: usize, n: usize, op: impl Fn(f64, f64) -> f64) {
+    if n == 3 {
+        let (x, y) = (get3(f, a), get3(f, b));
+        put3(f, dst, [op(x[0], y[0]), op(x[1], y[1]), op(x[2], y[2])]);
+    } else {
+        for k in 0..n {
+            let v = op(f.f[a + k], f.f[b + k]);
+            f.f[dst + k] = v;
+        }
+    }
+}
+
+/// `dst[k] = op(a[k])`, as `zip_into`.
+#[inline(always)]
+fn map_into(f: &mut Frame, a: usize, dst: usize, n: usize, op: impl Fn(f64) -> f64) {
+    if n == 3 {
+        let x = get3(f, a);
+        put3(f, dst, [op(x[0]), op(x[1]), op(x[2])]);
+    } else {
+        for k in 0..n {
+            let v = op(f.f[a + k]);
+            f.f[dst + k] = v;
+        }
+    }
+}
+
+#[inline(always)]
+fn get3(f: &Frame, at: usize) -> [f64; 3] {
+    let s = &f.f[at..at + 3];
+    [s[0], s[1], s[2]]
+}
+
+#[inline(always)]
+fn put3(f: &mut Frame, at: usize, v: [f64; 3]) {
+    f.f[at..at + 3].copy_from_slice(&v);
+}
+
 macro_rules! elementwise {
     ($a:ident, $b:ident, $dst:ident, $n:ident, |$x:ident, $y:ident| $body:expr) => {{
         let (ab, bb) = ($a.base, $b.base);
@@ -86,10 +127,7 @@ macro_rules! elementwise {
         v(move |f: &mut Frame| {
             CV::eval(&ac, f);
             CV::eval(&bc, f);
-            for k in 0..$n {
-                let ($x, $y) = (f.f[ab + k], f.f[bb + k]);
-                f.f[$dst + k] = $body;
-            }
+            zip_into(f, ab, bb, $dst, $n, |$x, $y| $body);
         })
     }};
 }
@@ -100,22 +138,13 @@ macro_rules! with_scalar {
         match $s {
             CF::Const($y) => v(move |f: &mut Frame| {
                 CV::eval(&ac, f);
-                for k in 0..$n {
-                    let $x = f.f[ab + k];
-                    f.f[$dst + k] = $body;
-                }
+                map_into(f, ab, $dst, $n, |$x| $body);
             }),
-            other => {
-                let s: F = other.code();
-                v(move |f: &mut Frame| {
-                    CV::eval(&ac, f);
-                    let $y = s(f);
-                    for k in 0..$n {
-                        let $x = f.f[ab + k];
-                        f.f[$dst + k] = $body;
-                    }
-                })
-            }
+            other => v(move |f: &mut Frame| {
+                CV::eval(&ac, f);
+                let $y = other.get(f);
+                map_into(f, ab, $dst, $n, |$x| $body);
+            }),
         }
     }};
 }
@@ -164,9 +193,7 @@ pub(crate) fn map(a: CV, dst: usize, op: impl Fn(f64) -> f64 + Send + Sync + 'st
         n,
         code: Some(v(move |f: &mut Frame| {
             CV::eval(&ac, f);
-            for k in 0..n {
-                f.f[dst + k] = op(f.f[ab + k]);
-            }
+            map_into(f, ab, dst, n, &op);
         })),
     }
 }
@@ -221,6 +248,19 @@ pub(crate) fn clip(a: CV, lo: Operand, hi: Operand, dst: usize) -> CV {
     let (n, ab, ac) = (a.n, a.base, a.code);
     let (lc, lo) = lo.split();
     let (hc, hi) = hi.split();
+    if let (Reader::Scalar(lo), Reader::Scalar(hi)) = (&lo, &hi) {
+        if let (CF::Const(l), CF::Const(h)) = (lo, hi) {
+            let (l, h) = (*l, *h);
+            return CV {
+                base: dst,
+                n,
+                code: Some(v(move |f: &mut Frame| {
+                    CV::eval(&ac, f);
+                    map_into(f, ab, dst, n, |x| builtins::clip(x, l, h));
+                })),
+            };
+        }
+    }
     CV {
         base: dst,
         n,
