@@ -100,10 +100,44 @@ impl CI {
 }
 
 impl CB {
+    /// A closure specialised for this condition: operators and tests are
+    /// fixed at compile time, so each comparison is its own branch site.
     pub fn code(self) -> B {
+        macro_rules! by_op {
+            ($op:expr, |$x:ident| $lhs:expr, $c:expr) => {
+                match $op {
+                    BinOp::Lt => Box::new(move |$x: &mut Frame| $lhs < $c),
+                    BinOp::Le => Box::new(move |$x: &mut Frame| $lhs <= $c),
+                    BinOp::Gt => Box::new(move |$x: &mut Frame| $lhs > $c),
+                    BinOp::Ge => Box::new(move |$x: &mut Frame| $lhs >= $c),
+                    BinOp::Eq => Box::new(move |$x: &mut Frame| $lhs == $c),
+                    _ => Box::new(move |$x: &mut Frame| $lhs != $c),
+                }
+            };
+        }
         match self {
             CB::Const(c) => Box::new(move |_| c),
             CB::Slot(s) => Box::new(move |f| f.i[s] != 0),
+            CB::SlotCmp(op, s, c) => by_op!(op, |f| f.f[s], c),
+            CB::NormCmp(b, n, NormTest::Above(t)) => {
+                Box::new(move |f| crate::lang::builtins::sum_squares(&f.f[b..b + n]) > t)
+            }
+            CB::NormCmp(b, n, NormTest::AtMost(t)) => {
+                Box::new(move |f| crate::lang::builtins::sum_squares(&f.f[b..b + n]) <= t)
+            }
+            CB::Not(x) => {
+                let x = x.code();
+                Box::new(move |f| !x(f))
+            }
+            CB::And(a, b) => {
+                let (a, b) = (a.code(), b.code());
+                Box::new(move |f| a(f) && b(f))
+            }
+            CB::Or(a, b) => {
+                let (a, b) = (a.code(), b.code());
+                Box::new(move |f| a(f) || b(f))
+            }
+            CB::Cmp(op, a, b) => by_op!(op, |f| a.get(f), b.get(f)),
             CB::Code(c) => c,
             tree => Box::new(move |f| tree.get(f)),
         }
@@ -119,7 +153,9 @@ impl CB {
                 compare(*op, x, y)
             }
             CB::SlotCmp(op, s, c) => compare(*op, f.f[*s], *c),
-            CB::NormCmp(b, n, test) => test.holds(crate::lang::builtins::sum_squares(&f.f[*b..*b + *n])),
+            CB::NormCmp(b, n, test) => {
+                test.holds(crate::lang::builtins::sum_squares(&f.f[*b..*b + *n]))
+            }
             CB::Not(x) => !x.get(f),
             CB::And(a, b) => a.get(f) && b.get(f),
             CB::Or(a, b) => a.get(f) || b.get(f),
@@ -145,6 +181,29 @@ macro_rules! specialise {
             })),
             (CF::Const($x), CF::Slot(j)) => $out::Code(Box::new(move |f| {
                 let $y = f.f[j];
+                $body
+            })),
+            (CF::Code(a), CF::Const($y)) => $out::Code(Box::new(move |f| {
+                let $x = a(f);
+                $body
+            })),
+            (CF::Const($x), CF::Code(b)) => $out::Code(Box::new(move |f| {
+                let $y = b(f);
+                $body
+            })),
+            (CF::Code(a), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+                let $x = a(f);
+                let $y = f.f[j];
+                $body
+            })),
+            (CF::Slot(i), CF::Code(b)) => $out::Code(Box::new(move |f| {
+                let $x = f.f[i];
+                let $y = b(f);
+                $body
+            })),
+            (CF::Code(a), CF::Code(b)) => $out::Code(Box::new(move |f| {
+                let $x = a(f);
+                let $y = b(f);
                 $body
             })),
             (a, b) => $out::Code(Box::new(move |f| {
@@ -354,7 +413,23 @@ mod tests {
             state ^= state << 17;
             state
         };
-        let mut constants = vec![0.0, -0.0, -1.0, 1e-9, 0.01, 0.015, 0.02, 0.05, 0.1, 0.5, 1.0, 3.0, 1e300, f64::INFINITY, f64::MIN_POSITIVE];
+        let mut constants = vec![
+            0.0,
+            -0.0,
+            -1.0,
+            1e-9,
+            0.01,
+            0.015,
+            0.02,
+            0.05,
+            0.1,
+            0.5,
+            1.0,
+            3.0,
+            1e300,
+            f64::INFINITY,
+            f64::MIN_POSITIVE,
+        ];
         for _ in 0..200 {
             constants.push(f64::from_bits(next() >> 2)); // random non-negative doubles
         }
@@ -363,13 +438,23 @@ mod tests {
                 let test = NormTest::new(op, c).expect("non-NaN constant");
                 let mut samples = vec![0.0, f64::INFINITY, f64::NAN, f64::MIN_POSITIVE, c * c];
                 if let NormTest::Above(t) | NormTest::AtMost(t) = test {
-                    samples.extend([t, t.next_up(), t.next_down(), (c * c).next_up(), (c * c).next_down()]);
+                    samples.extend([
+                        t,
+                        t.next_up(),
+                        t.next_down(),
+                        (c * c).next_up(),
+                        (c * c).next_down(),
+                    ]);
                 }
                 for _ in 0..200 {
                     samples.push(f64::from_bits(next() >> 2));
                 }
                 for s in samples.into_iter().filter(|s| s.is_nan() || *s >= 0.0) {
-                    assert_eq!(test.holds(s), compare(op, s.sqrt(), c), "sqrt({s:e}) {op:?} {c:e} via {test:?}");
+                    assert_eq!(
+                        test.holds(s),
+                        compare(op, s.sqrt(), c),
+                        "sqrt({s:e}) {op:?} {c:e} via {test:?}"
+                    );
                 }
             }
         }

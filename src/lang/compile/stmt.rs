@@ -268,9 +268,9 @@ impl<'p> Compiler<'p> {
                 })
             }
             (Ty::Bool, Slot::I(d)) => {
-                let c = self.bool(fi, e)?;
+                let c = self.bool(fi, e)?.code();
                 Box::new(move |f| {
-                    f.i[d] = i64::from(c.get(f));
+                    f.i[d] = i64::from(c(f));
                     Flow::Normal
                 })
             }
@@ -598,7 +598,13 @@ impl<'p> Compiler<'p> {
     fn float_builtin(&mut self, fi: usize, b: Builtin, args: &[TExpr]) -> R<CF> {
         Ok(match (b, args) {
             // `norm([a, b, c])`: straight from the components, no vector.
-            (Builtin::Norm, [TExpr { kind: Expr::VecLit(items), .. }]) if items.len() == 3 => {
+            (
+                Builtin::Norm,
+                [TExpr {
+                    kind: Expr::VecLit(items),
+                    ..
+                }],
+            ) if items.len() == 3 => {
                 let [a, b, c] = [&items[0], &items[1], &items[2]];
                 let (a, b, c) = (self.float(fi, a)?, self.float(fi, b)?, self.float(fi, c)?);
                 CF::Code(Box::new(move |f| {
@@ -1166,14 +1172,16 @@ fn if_chain(e: &TExpr) -> (Vec<(&TExpr, &Block)>, &Block) {
 }
 
 /// One closure for a whole chain: conditions are tested in order in place.
-fn branches(mut arms: Vec<(CB, S)>, last: S) -> S {
+fn branches(arms: Vec<(CB, S)>, last: S) -> S {
+    let mut arms: Vec<(super::scalar::B, S)> =
+        arms.into_iter().map(|(c, a)| (c.code(), a)).collect();
     if arms.len() == 1 {
         let (c, a) = arms.pop().expect("one arm");
-        return s(move |f| if c.get(f) { a(f) } else { last(f) });
+        return s(move |f| if c(f) { a(f) } else { last(f) });
     }
     s(move |f| {
         for (c, body) in &arms {
-            if c.get(f) {
+            if c(f) {
                 return body(f);
             }
         }
@@ -1201,9 +1209,34 @@ fn sequence(mut stmts: Vec<S>) -> S {
             let (b, a) = (stmts.pop().expect("2"), stmts.pop().expect("2"));
             s(move |f| run!(f, a, b))
         }
-        3 => {
-            let (c, b, a) = (stmts.pop().expect("3"), stmts.pop().expect("3"), stmts.pop().expect("3"));
-            s(move |f| run!(f, a, b, c))
+        3..=8 => {
+            let n = stmts.len();
+            let mut it = stmts.into_iter();
+            let mut next = || it.next().unwrap_or_else(|| s(|_| Flow::Normal));
+            let (a, b, c) = (next(), next(), next());
+            match n {
+                3 => s(move |f| run!(f, a, b, c)),
+                4 => {
+                    let d = next();
+                    s(move |f| run!(f, a, b, c, d))
+                }
+                5 => {
+                    let (d, e) = (next(), next());
+                    s(move |f| run!(f, a, b, c, d, e))
+                }
+                6 => {
+                    let (d, e, g) = (next(), next(), next());
+                    s(move |f| run!(f, a, b, c, d, e, g))
+                }
+                7 => {
+                    let (d, e, g, h) = (next(), next(), next(), next());
+                    s(move |f| run!(f, a, b, c, d, e, g, h))
+                }
+                _ => {
+                    let (d, e, g, h, i) = (next(), next(), next(), next(), next());
+                    s(move |f| run!(f, a, b, c, d, e, g, h, i))
+                }
+            }
         }
         _ => s(move |f| {
             for st in &stmts {
