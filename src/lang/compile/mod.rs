@@ -171,6 +171,16 @@ impl Frame {
         }
     }
 
+    /// Zero `n` slots: straight-line for small `n` (`fill` calls `memset`).
+    #[inline]
+    pub(crate) fn zero(&mut self, dst: usize, n: usize) {
+        match &mut self.f[dst..dst + n] {
+            [a, b, c] => (*a, *b, *c) = (0.0, 0.0, 0.0),
+            [a, b, c, d] => (*a, *b, *c, *d) = (0.0, 0.0, 0.0, 0.0),
+            rest => rest.fill(0.0),
+        }
+    }
+
     /// Write `values` into the slots from `dst` (straight-line for robot
     /// vector sizes, for the same reason as `copy`).
     #[inline]

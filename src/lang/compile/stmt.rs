@@ -903,12 +903,7 @@ impl<'p> Compiler<'p> {
             (Builtin::Zeros, _) => CV {
                 base: dst,
                 n,
-                code: Some(vector::v(move |f| {
-                    // A loop, not `fill`: LLVM would call `memset` for 4 slots.
-                    for k in 0..n {
-                        f.f[dst + k] = std::hint::black_box(0.0);
-                    }
-                })),
+                code: Some(vector::v(move |f| f.zero(dst, n))),
             },
             (Builtin::Vec3, [x, y, z]) => {
                 let cs = vec![self.float(fi, x)?, self.float(fi, y)?, self.float(fi, z)?];
