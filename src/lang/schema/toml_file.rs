@@ -11,16 +11,15 @@
 //! type = "vec3"
 //! doc = "grasp point, metres"
 //!
-//! [entities]
-//! object = ["cube", "target"]
+//! [[entities]]
+//! name = "object"
+//! names = ["cube", "target"]
 //!
 //! [[functions]]
 //! name = "set_height"
 //! kind = "setter"            # host | setter | reset | plan
 //! params = [{ name = "obj", type = "object" }, { name = "z", type = "float", optional = true }]
 //! ```
-
-use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
@@ -90,10 +89,17 @@ struct SchemaFile {
     max_operations: Option<u64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     inputs: Vec<InputFile>,
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    entities: BTreeMap<String, Vec<String>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    entities: Vec<EntityFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     functions: Vec<FunctionFile>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EntityFile {
+    name: String,
+    names: Vec<String>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -178,7 +184,10 @@ impl Schema {
         let entities: Vec<EntitySet> = file
             .entities
             .into_iter()
-            .map(|(name, names)| EntitySet { name, names })
+            .map(|e| EntitySet {
+                name: e.name,
+                names: e.names,
+            })
             .collect();
         let ty = |item: &str, t: &str| {
             ValueType::parse(t, &entities).ok_or_else(|| SchemaError::UnknownType {
@@ -313,7 +322,10 @@ impl Schema {
             entities: self
                 .entities
                 .iter()
-                .map(|e| (e.name.clone(), e.names.clone()))
+                .map(|e| EntityFile {
+                    name: e.name.clone(),
+                    names: e.names.clone(),
+                })
                 .collect(),
             functions: self
                 .functions

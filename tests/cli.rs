@@ -1,0 +1,182 @@
+//! The `lingo` command as a user runs it: exit codes, output, files.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn lingo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lingo"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn corpus(path: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/corpus")
+        .join(path)
+        .display()
+        .to_string()
+}
+
+fn scratch(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lingo-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn check_exit_codes() {
+    let ok = lingo(&[
+        "check",
+        &corpus("valid/panda-reach/one_liner.md"),
+        "--schema",
+        "panda-reach",
+    ]);
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stdout)
+    );
+    let stdout = String::from_utf8_lossy(&ok.stdout);
+    assert!(
+        stdout.contains("valid controller") && stdout.contains("operation bound"),
+        "{stdout}"
+    );
+
+    let bad = lingo(&[
+        "check",
+        &corpus("invalid/manipulator-reward/E0204-unknown-object.md"),
+        "--schema",
+        "manipulator-reward",
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&bad.stdout);
+    assert!(
+        stdout.contains("error[E0204]") && stdout.contains("did you mean `\"apple\"`?"),
+        "{stdout}"
+    );
+
+    for usage in [
+        vec!["check", "no-such-file.md", "--schema", "panda-reach"],
+        vec![
+            "check",
+            &corpus("valid/panda-reach/one_liner.md"),
+            "--schema",
+            "no-such-schema",
+        ],
+        vec!["check"],
+        vec!["frobnicate"],
+    ] {
+        assert_eq!(lingo(&usage).status.code(), Some(2), "{usage:?}");
+    }
+}
+
+#[test]
+fn check_json_for_repair_loops() {
+    let out = lingo(&[
+        "check",
+        &corpus("invalid/quadruped-reward/E0112-none-for-unset.md"),
+        "-s",
+        "quadruped-reward",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["ok"], false);
+    let first = &v["diagnostics"][0];
+    assert_eq!(first["code"], "E0112");
+    assert!(
+        first["line"].as_u64().unwrap() > 1,
+        "lines are answer lines"
+    );
+    assert_eq!(first["fixes"][0]["applicability"], "machine-applicable");
+}
+
+#[test]
+fn fix_prints_and_writes() {
+    let answer = "Here you go:\n\n```python\nreset_reward()\nset_l2_distance_reward('palm', 'apple')\nexecute_plan(True and 2)\n```\n";
+    let path = scratch("fix.md", answer);
+    let printed = lingo(&["fix", path.to_str().unwrap(), "-s", "manipulator-reward"]);
+    // `True and 2` becomes `true && 2`, which still needs a person: exit 1.
+    assert_eq!(printed.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&printed.stdout)
+        .contains("set_l2_distance_reward(\"palm\", \"apple\");"));
+
+    let fixable = scratch("fixable.md", "Sure:\n```\nreset_reward()\nset_obj_z_position_reward('apple', 0.5)\nexecute_plan(2)\n```\nDone.\n");
+    let written = lingo(&[
+        "fix",
+        fixable.to_str().unwrap(),
+        "-s",
+        "manipulator-reward",
+        "--write",
+    ]);
+    assert_eq!(
+        written.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&written.stderr)
+    );
+    let text = std::fs::read_to_string(&fixable).unwrap();
+    assert!(
+        text.starts_with("Sure:\n```\n") && text.ends_with("```\nDone.\n"),
+        "prose kept: {text}"
+    );
+    assert_eq!(
+        lingo(&[
+            "check",
+            fixable.to_str().unwrap(),
+            "-s",
+            "manipulator-reward"
+        ])
+        .status
+        .code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn schema_listing_and_toml_round_trip() {
+    let list = lingo(&["schema", "--list"]);
+    assert_eq!(list.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&list.stdout);
+    for name in lingo::envs::SCHEMA_NAMES {
+        assert!(text.contains(name), "{name} listed");
+    }
+    let toml = lingo(&["schema", "quadruped-reward", "--format", "toml"]);
+    let path = scratch("quadruped.toml", &String::from_utf8_lossy(&toml.stdout));
+    let ok = lingo(&[
+        "check",
+        &corpus("valid/quadruped-reward/sit_down.md"),
+        "--schema",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stdout)
+    );
+    let md = lingo(&["schema", "manipulator-reward", "--format", "md"]);
+    assert!(String::from_utf8_lossy(&md.stdout)
+        .contains("### `set_joint_fraction_reward(name_joint: joint, fraction: float)`"));
+}
+
+#[test]
+fn demo_runs_offline() {
+    let out = lingo(&["demo"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("agrees with Rhai") && !text.contains("DIFFERS"),
+        "{text}"
+    );
+}
