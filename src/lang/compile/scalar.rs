@@ -129,10 +129,21 @@ impl CB {
                 let x = x.code();
                 Box::new(move |f| !x(f))
             }
-            CB::And(a, b) => {
-                let (a, b) = (a.code(), b.code());
-                Box::new(move |f| a(f) && b(f))
-            }
+            // A flag read inline saves a call in the common `held && ...`.
+            CB::And(a, b) => match (*a, *b) {
+                (CB::Slot(s), b) => {
+                    let b = b.code();
+                    Box::new(move |f| f.i[s] != 0 && b(f))
+                }
+                (a, CB::Slot(s)) => {
+                    let a = a.code();
+                    Box::new(move |f| a(f) && f.i[s] != 0)
+                }
+                (a, b) => {
+                    let (a, b) = (a.code(), b.code());
+                    Box::new(move |f| a(f) && b(f))
+                }
+            },
             CB::Or(a, b) => {
                 let (a, b) = (a.code(), b.code());
                 Box::new(move |f| a(f) || b(f))
