@@ -325,3 +325,19 @@ pub(crate) fn unsupported(what: &str, e: &TExpr) -> CompileError {
         span: e.span,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::scalar::{CB, CF};
+    use super::*;
+
+    /// Hot types stay small: every closure returns a `Flow`, every node
+    /// holds `CF`s, and the frame's error is cleared on every call.
+    #[test]
+    fn hot_types_stay_small() {
+        assert_eq!(std::mem::size_of::<Flow>(), 1);
+        assert!(std::mem::size_of::<CF>() <= 24, "CF is {} bytes", std::mem::size_of::<CF>());
+        assert!(std::mem::size_of::<CB>() <= 32, "CB is {} bytes", std::mem::size_of::<CB>());
+        assert_eq!(std::mem::size_of::<Option<Box<ExecError>>>(), 8);
+    }
+}
