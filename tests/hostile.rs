@@ -1,6 +1,8 @@
-//! Hostile input: each must end in a diagnostic or a runtime error, never a
-//! panic, a hang or a crash. The check runs on a thread and must come back
-//! well inside a generous deadline (a hang detector, not a speed test).
+//! Hostile input: each must end in a diagnostic or a runtime error within
+//! one second, never a panic, a hang or a crash. The check runs on its own
+//! thread so a hang is reported instead of stalling the suite; each case
+//! takes milliseconds, so the one-second bound is a liveness check, not a
+//! speed measurement.
 
 use std::sync::mpsc;
 use std::time::Duration;
@@ -20,10 +22,10 @@ fn ends_with_diagnostic(name: &str, src: String, schema: &str) {
             let _ = tx.send(r.map(|c| (c.is_ok(), c.error_codes())));
         })
         .unwrap();
-    match rx.recv_timeout(Duration::from_secs(20)) {
+    match rx.recv_timeout(Duration::from_secs(1)) {
         Ok(Ok((ok, codes))) => assert!(!ok && !codes.is_empty(), "{name}: accepted ({codes:?})"),
         Ok(Err(_)) => panic!("{name}: panicked"),
-        Err(_) => panic!("{name}: did not finish"),
+        Err(_) => panic!("{name}: no answer within one second"),
     }
 }
 

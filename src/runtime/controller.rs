@@ -173,7 +173,8 @@ mod tests {
     fn assert_send_sync<T: Send + Sync>() {}
 
     #[test]
-    fn controller_is_send_and_sync() {
+    fn compiled_programs_are_send_and_sync() {
         assert_send_sync::<Controller>();
+        assert_send_sync::<crate::runtime::RewardProgram>();
     }
 }

@@ -336,8 +336,16 @@ mod tests {
     #[test]
     fn hot_types_stay_small() {
         assert_eq!(std::mem::size_of::<Flow>(), 1);
-        assert!(std::mem::size_of::<CF>() <= 24, "CF is {} bytes", std::mem::size_of::<CF>());
-        assert!(std::mem::size_of::<CB>() <= 32, "CB is {} bytes", std::mem::size_of::<CB>());
+        assert!(
+            std::mem::size_of::<CF>() <= 24,
+            "CF is {} bytes",
+            std::mem::size_of::<CF>()
+        );
+        assert!(
+            std::mem::size_of::<CB>() <= 32,
+            "CB is {} bytes",
+            std::mem::size_of::<CB>()
+        );
         assert_eq!(std::mem::size_of::<Option<Box<ExecError>>>(), 8);
     }
 }
