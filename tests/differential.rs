@@ -75,9 +75,7 @@ fn compiled_controllers_agree_with_rhai() {
                         r
                     );
                 }
-                (Err(a), Err(_)) => {
-                    let _ = a;
-                }
+                (Err(_), Err(_)) => {}
                 (a, b) => prop_assert!(
                     false,
                     "compiled {:?} vs rhai {:?}",

@@ -106,7 +106,7 @@ pub fn run() -> Result<ExitCode> {
         let mut rng = Samples(0x9E37_79B9_7F4A_7C15 ^ name.len() as u64);
         for _ in 0..3 {
             let mut inputs = controller.inputs();
-            for (i, input) in schema.inputs.iter().enumerate() {
+            for input in &schema.inputs {
                 let v: Vec<f64> = match &input.ty {
                     ValueType::Bool => vec![f64::from(u8::from(rng.uniform(0.0, 1.0) < 0.5))],
                     ValueType::Float => vec![rng.uniform(0.0, 0.08)],
@@ -120,7 +120,6 @@ pub fn run() -> Result<ExitCode> {
                         })
                         .collect(),
                 };
-                let _ = i;
                 inputs.set(&input.name, &v)?;
             }
             let mut action = vec![0.0; controller.output_width()];

@@ -154,7 +154,7 @@ pub(crate) fn check(
     let functions: Vec<Function> = checker
         .instances
         .into_iter()
-        .map(Option::unwrap_or_else_default)
+        .map(|f| f.unwrap_or_else(unchecked))
         .collect();
     let mut program = Program {
         functions,
@@ -185,19 +185,15 @@ pub(crate) fn check(
     }
 }
 
-trait UnwrapOrDefault {
-    fn unwrap_or_else_default(self) -> Function;
-}
-
-impl UnwrapOrDefault for Option<Function> {
-    fn unwrap_or_else_default(self) -> Function {
-        self.unwrap_or_else(|| Function {
-            name: "<unchecked>".into(),
-            params: Vec::new(),
-            locals: Vec::new(),
-            body: Block::default(),
-            ret: Ty::Error,
-        })
+/// Stands in for an instance whose check was cut short by an error; the
+/// program is rejected then, so it is never compiled.
+fn unchecked() -> Function {
+    Function {
+        name: "<unchecked>".into(),
+        params: Vec::new(),
+        locals: Vec::new(),
+        body: Block::default(),
+        ret: Ty::Error,
     }
 }
 
@@ -505,7 +501,7 @@ impl<'a> Checker<'a> {
         let index = self.instances.len();
         self.instances.push(None);
         let mut cx = FnCx::new("main", None, true);
-        let checked = self.block(&mut cx, top, false);
+        let checked = self.block(&mut cx, top);
         let function = Function {
             name: "main".into(),
             params: Vec::new(),
@@ -587,7 +583,7 @@ impl<'a> Checker<'a> {
             .zip(&types)
             .map(|(p, t)| cx.declare(p, *t, true))
             .collect();
-        let checked = self.block(&mut cx, &body, true);
+        let checked = self.block(&mut cx, &body);
         let ret = self.return_type(&mut cx, &checked);
         let mut body = checked.block;
         stmt::coerce_returns(&mut body, ret);

@@ -16,9 +16,8 @@ pub(super) struct Checked {
 }
 
 impl<'a> Checker<'a> {
-    /// Check a block. `is_value` says whether its tail is the value of a
-    /// function body (so an `if` there yields the result).
-    pub(super) fn block(&mut self, cx: &mut FnCx, stmts: &[&'a RStmt], is_value: bool) -> Checked {
+    /// Check a block; its last statement, if an expression, is its value.
+    pub(super) fn block(&mut self, cx: &mut FnCx, stmts: &[&'a RStmt]) -> Checked {
         cx.scopes.push(Vec::new());
         let mut block = Block::default();
         let last = stmts.iter().rposition(|s| !matches!(s, RStmt::Noop(_)));
@@ -30,7 +29,6 @@ impl<'a> Checker<'a> {
             }
         }
         cx.scopes.pop();
-        let _ = is_value;
         let diverges = diverges(&block);
         let ty = block.tail.as_ref().map_or(Ty::Unit, |t| t.ty);
         Checked {
@@ -53,7 +51,7 @@ impl<'a> Checker<'a> {
     pub(super) fn block_expr(&mut self, cx: &mut FnCx, b: &'a rhai::StmtBlock) -> TExpr {
         let stmts: Vec<&RStmt> = b.statements().iter().collect();
         let span = self.span(b.position());
-        let checked = self.block(cx, &stmts, false);
+        let checked = self.block(cx, &stmts);
         TExpr {
             ty: checked.ty,
             kind: Expr::Block(Box::new(checked.block)),
@@ -73,8 +71,8 @@ impl<'a> Checker<'a> {
         let cond = self.condition(cx, &fc.expr);
         let then_stmts: Vec<&RStmt> = fc.body.statements().iter().collect();
         let else_stmts: Vec<&RStmt> = fc.branch.statements().iter().collect();
-        let mut then = self.block(cx, &then_stmts, false);
-        let mut els = self.block(cx, &else_stmts, false);
+        let mut then = self.block(cx, &then_stmts);
+        let mut els = self.block(cx, &else_stmts);
         let ty = if then.diverges {
             els.ty
         } else if els.diverges {
@@ -470,7 +468,7 @@ impl<'a> Checker<'a> {
         let id = cx.declare(&var.name, Ty::Int, false);
         cx.loop_depth += 1;
         let stmts: Vec<&RStmt> = fc.body.statements().iter().collect();
-        let body = self.block(cx, &stmts, false);
+        let body = self.block(cx, &stmts);
         cx.loop_depth -= 1;
         cx.scopes.pop();
         out.push(Stmt::For {
@@ -510,12 +508,8 @@ impl<'a> Checker<'a> {
             }
         };
         match lhs {
-            RExpr::Variable(_, _, pos) => {
-                let span = self.span(*pos);
-                let (id, span) = var(self, cx, lhs).or_else(|| {
-                    let _ = span;
-                    None
-                })?;
+            RExpr::Variable(..) => {
+                let (id, span) = var(self, cx, lhs)?;
                 Some((Place::Local(id), cx.locals[id.0 as usize].ty, span))
             }
             RExpr::Index(x, flags, pos) if flags.intersects(ASTFlags::BREAK) => {
