@@ -254,6 +254,9 @@ pub struct Program {
     pub inputs: Vec<usize>,
     /// Static upper bound on operations in one call of the entry.
     pub op_bound: u64,
+    /// Names of the schema's functions, by the index `Expr::Schema` uses
+    /// (kept so the IR prints readably without the schema).
+    pub schema_functions: Vec<String>,
 }
 
 impl fmt::Display for Program {
@@ -267,7 +270,10 @@ impl fmt::Display for Program {
             self.functions[self.entry].name, self.op_bound
         )?;
         for func in &self.functions {
-            let p = Printer { func };
+            let p = Printer {
+                func,
+                program: self,
+            };
             let params: Vec<String> = func
                 .params
                 .iter()
@@ -289,6 +295,7 @@ impl fmt::Display for Program {
 
 struct Printer<'a> {
     func: &'a Function,
+    program: &'a Program,
 }
 
 impl Printer<'_> {
@@ -432,12 +439,23 @@ impl Printer<'_> {
                 write!(out, "):{}", e.ty)?;
             }
             Expr::Schema(i, args) => {
-                write!(out, "schema#{i}(")?;
+                let name = self
+                    .program
+                    .schema_functions
+                    .get(*i)
+                    .map_or("?", String::as_str);
+                write!(out, "{name}(")?;
                 self.list(out, args, depth)?;
                 out.push(')');
             }
             Expr::Call(i, args) => {
-                write!(out, "call#{i}(")?;
+                // Instances of one helper share its name; `#i` tells them apart.
+                let name = self
+                    .program
+                    .functions
+                    .get(*i)
+                    .map_or("?", |f| f.name.as_str());
+                write!(out, "{name}#{i}(")?;
                 self.list(out, args, depth)?;
                 write!(out, "):{}", e.ty)?;
             }

@@ -161,6 +161,7 @@ pub(crate) fn check(
         entry,
         inputs,
         op_bound: 0,
+        schema_functions: schema.functions.iter().map(|f| f.name.clone()).collect(),
     };
     program.op_bound = bound::operation_bound(&program);
     let mut diags = checker.diags;
