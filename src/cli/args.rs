@@ -7,7 +7,14 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 /// lingo: check, compile and run LLM-written robot controllers and rewards.
 #[derive(Parser, Debug)]
-#[command(name = "lingo", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "lingo",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = "Examples:\n  lingo demo\n  lingo check answer.md --schema panda-pick-and-place\n  lingo check answer.md --schema quadruped-reward --format json\n  lingo fix answer.md --schema manipulator-reward --write\n  lingo schema --list\n  lingo schema panda-push --format toml > my_robot.toml"
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]

@@ -5,7 +5,7 @@
 //! - [`Controller`]: an entry function mapping inputs to an action.
 //! - [`RewardProgram`]: top-level reward-API calls yielding a
 //!   [`RewardSpec`].
-//! - [`reference`]: the same programs on Rhai's own evaluator, sandboxed —
+//! - [`reference`](mod@reference): the same programs on Rhai's own evaluator, sandboxed —
 //!   the oracle the compiler is tested against.
 
 mod controller;

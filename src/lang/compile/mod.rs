@@ -4,7 +4,7 @@
 //! Why it is fast: every local and temporary has a fixed slot, allocated
 //! at compile time (no recursion means no function is active twice), so a
 //! call touches no heap and no `Dynamic`. Scalar expressions compile to
-//! [`scalar::CF`] — a constant, a slot or a closure — so leaves cost no
+//! `CF` — a constant, a slot or a closure — so leaves cost no
 //! call and each operator specialises on its operands' shapes. Vector
 //! results go to temporaries; reading a vector variable costs nothing.
 //! Errors (integer overflow, a bad dynamic index, a failing host call) set
