@@ -61,7 +61,8 @@ impl<'a> Checker<'a> {
                             span,
                             "closures and function pointers are not part of lingo",
                         )
-                        .with_label("function pointer"),
+                        .with_label("a closure")
+                        .with_help("write a named helper `fn` and call it"),
                     );
                     return error_expr(span);
                 }

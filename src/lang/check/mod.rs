@@ -165,6 +165,11 @@ pub(crate) fn check(
     };
     program.op_bound = bound::operation_bound(&program);
     let mut diags = checker.diags;
+    // A closure is reported both as a function pointer and as an anonymous
+    // function; one error per line says it.
+    let mut closure_lines = HashSet::new();
+    diags.sort_by_key(|d| d.span.start);
+    diags.retain(|d| d.code != Code::Closure || closure_lines.insert(src.line_col(d.span.start).0));
     if program.op_bound > schema.max_operations {
         diags.push(
             Diagnostic::error(
