@@ -40,20 +40,8 @@ fn invalid_programs_fail_with_their_code() {
         let name = path.file_stem().unwrap().to_str().unwrap();
         let want = Code::from_code(name.split('-').next().unwrap())
             .unwrap_or_else(|| panic!("{name}: no code prefix"));
-        let (diags, program) = match lingo::runtime::extract_program(&answer, &schema) {
-            Ok((p, e)) => {
-                let r = check_source(p, &schema);
-                (
-                    r.diagnostics
-                        .into_iter()
-                        .map(|d| d.shifted(e.span.start))
-                        .collect::<Vec<_>>(),
-                    p.to_string(),
-                )
-            }
-            Err(lingo::runtime::RuntimeError::Extract(d)) => (vec![*d], String::new()),
-            Err(e) => panic!("{e}"),
-        };
+        let checked = lingo::runtime::check_answer(&answer, &schema);
+        let (diags, program) = (checked.result.diagnostics, checked.program);
         let codes: Vec<Code> = diags
             .iter()
             .filter(|d| d.is_error())

@@ -12,10 +12,9 @@ use lingo::lang::diagnostic::{self, Diagnostic};
 use lingo::lang::schema::Schema;
 use lingo::lang::{check_source, fix, CheckResult};
 
-/// An answer, the program found in it, and the check of that program.
+/// An answer and its check.
 struct Checked {
     text: String,
-    /// Byte offset of the program in the answer.
     offset: usize,
     program: String,
     note: Option<String>,
@@ -24,48 +23,19 @@ struct Checked {
 
 fn check_file(path: &Path, schema: &Schema) -> Result<Checked> {
     let text = super::read_text(path)?;
-    let (offset, program, note, warnings) = match lingo::runtime::extract_program(&text, schema) {
-        Ok((p, e)) => (
-            e.span.start,
-            p.to_string(),
-            (e.blocks > 1).then_some(e.note),
-            e.warnings,
-        ),
-        Err(lingo::runtime::RuntimeError::Extract(d)) => {
-            // Show only the start of an oversized file: the renderer prints
-            // whole lines.
-            let text = if text.len() > lingo::runtime::MAX_ANSWER_BYTES {
-                excerpt(&text)
-            } else {
-                text
-            };
-            return Ok(Checked {
-                text,
-                offset: 0,
-                program: String::new(),
-                note: None,
-                result: CheckResult {
-                    program: None,
-                    diagnostics: vec![*d],
-                },
-            });
-        }
-        Err(e) => return Err(e.into()),
+    let c = lingo::runtime::check_answer(&text, schema);
+    // Show only the start of an oversized file: the renderer prints whole lines.
+    let text = if text.len() > lingo::runtime::MAX_ANSWER_BYTES {
+        excerpt(&text)
+    } else {
+        text
     };
-    let mut result = check_source(&program, schema);
-    // Diagnostics are reported against the whole answer file.
-    result.diagnostics = result
-        .diagnostics
-        .into_iter()
-        .map(|d| d.shifted(offset))
-        .chain(warnings)
-        .collect();
     Ok(Checked {
         text,
-        offset,
-        program,
-        note,
-        result,
+        offset: c.offset,
+        program: c.program,
+        note: c.note,
+        result: c.result,
     })
 }
 

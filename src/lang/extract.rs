@@ -198,10 +198,7 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
                 Span::point(answer.len()),
                 "the code block is not closed; the answer may be truncated",
             )
-            .with_secondary(
-                Span::new(block.content.start.saturating_sub(1), block.content.start),
-                "block opened here",
-            ),
+            .with_secondary(fence_line(answer, block.content.start), "block opened here"),
         );
     }
     let tag = if block.tag.is_empty() {
@@ -222,6 +219,14 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
         note,
         warnings,
     })
+}
+
+/// The opening fence's line (without its newline), given where the
+/// block's content starts.
+fn fence_line(answer: &str, content_start: usize) -> Span {
+    let end = answer[..content_start].trim_end_matches(['\n', '\r']).len();
+    let start = answer[..end].rfind('\n').map_or(0, |i| i + 1);
+    Span::new(start, end)
 }
 
 fn no_code(answer: &str, why: &str) -> Diagnostic {

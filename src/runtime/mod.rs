@@ -55,3 +55,62 @@ pub fn extract_program<'t>(
     let e = extract::extract(answer, want).map_err(RuntimeError::Extract)?;
     Ok((&answer[e.span.range()], e))
 }
+
+/// A raw answer checked as `lingo check` checks it.
+#[derive(Clone, Debug)]
+pub struct AnswerCheck {
+    /// Byte offset of the program in the answer.
+    pub offset: usize,
+    /// The program text (empty when none could be extracted).
+    pub program: String,
+    /// Which block was chosen, when the answer had several.
+    pub note: Option<String>,
+    /// The check, with every span in answer coordinates and extraction
+    /// warnings included.
+    pub result: crate::lang::CheckResult,
+}
+
+/// Extract the program from `answer` and check it, reporting every
+/// diagnostic against the whole answer — what `lingo check` prints and what
+/// a repair loop sends back to a model.
+///
+/// ```
+/// let schema = lingo::envs::schema("panda-reach").unwrap();
+/// let c = lingo::runtime::check_answer("Here:\n```rhai\nfn controller(gripper_position) { None }\n```\n", &schema);
+/// assert!(!c.result.is_ok());
+/// assert_eq!(c.offset, 14);
+/// ```
+pub fn check_answer(answer: &str, schema: &Schema) -> AnswerCheck {
+    match extract_program(answer, schema) {
+        Ok((program, e)) => {
+            let mut result = crate::lang::check_source(program, schema);
+            result.diagnostics = result
+                .diagnostics
+                .into_iter()
+                .map(|d| d.shifted(e.span.start))
+                .chain(e.warnings)
+                .collect();
+            AnswerCheck {
+                offset: e.span.start,
+                program: program.to_string(),
+                note: (e.blocks > 1).then_some(e.note),
+                result,
+            }
+        }
+        Err(err) => {
+            let d = match err {
+                RuntimeError::Extract(d) => *d,
+                other => Diagnostic::error(Code::NoCode, Span::point(0), other.to_string()),
+            };
+            AnswerCheck {
+                offset: 0,
+                program: String::new(),
+                note: None,
+                result: crate::lang::CheckResult {
+                    program: None,
+                    diagnostics: vec![d],
+                },
+            }
+        }
+    }
+}
