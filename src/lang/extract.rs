@@ -139,24 +139,28 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
             warnings: Vec::new(),
         });
     }
-    let text = |b: &Block| answer[b.content.range()].trim().to_string();
+    let texts: Vec<&str> = all
+        .iter()
+        .map(|b| answer[b.content.range()].trim())
+        .collect();
+    let text = |i: usize| texts[i];
     let mut candidates: Vec<usize> = Vec::new();
     for tag in PROGRAM_TAGS {
         candidates = (0..all.len())
-            .filter(|&i| all[i].tag == tag && !text(&all[i]).is_empty())
+            .filter(|&i| all[i].tag == tag && !text(i).is_empty())
             .collect();
-        if candidates.iter().any(|&i| relevant(&text(&all[i]), want)) {
+        if candidates.iter().any(|&i| relevant(text(i), want)) {
             break;
         }
     }
-    if !candidates.iter().any(|&i| relevant(&text(&all[i]), want)) {
+    if !candidates.iter().any(|&i| relevant(text(i), want)) {
         // No block contains the program's shape: take any code block and let
         // the checker say what is missing.
         candidates = (0..all.len())
-            .filter(|&i| PROGRAM_TAGS.contains(&all[i].tag.as_str()) && !text(&all[i]).is_empty())
+            .filter(|&i| PROGRAM_TAGS.contains(&all[i].tag.as_str()) && !text(i).is_empty())
             .collect();
     } else {
-        candidates.retain(|&i| relevant(&text(&all[i]), want));
+        candidates.retain(|&i| relevant(text(i), want));
     }
     let Some(&first) = candidates.first() else {
         return Err(Box::new(no_code(
@@ -166,11 +170,10 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
     };
     let chosen = if candidates.len() == 1 {
         first
-    } else if let Some(&sup) = candidates.iter().find(|&&i| {
-        candidates
-            .iter()
-            .all(|&j| text(&all[i]).contains(&text(&all[j])))
-    }) {
+    } else if let Some(&sup) = candidates
+        .iter()
+        .find(|&&i| candidates.iter().all(|&j| text(i).contains(text(j))))
+    {
         sup
     } else {
         let lines: Vec<String> = candidates

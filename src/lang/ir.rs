@@ -529,7 +529,8 @@ pub fn visit_exprs(b: &Block, f: &mut dyn FnMut(&TExpr)) {
     }
 }
 
-fn visit_expr(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
+/// Call `f` on `e` and every expression inside it, depth first.
+pub fn visit_expr(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
     f(e);
     match &e.kind {
         Expr::VecLit(items)

@@ -181,51 +181,33 @@ impl Frame {
         }
     }
 
-    /// Write `values` into the slots from `dst` (straight-line for robot
-    /// vector sizes, for the same reason as `copy`).
+    /// Write `values` into the slots from `dst`.
     #[inline]
     pub(crate) fn load(&mut self, dst: usize, values: &[f64]) {
-        let f = &mut self.f[dst..dst + values.len()];
-        match (f, values) {
-            ([a, b, c], [x, y, z]) => {
-                *a = *x;
-                *b = *y;
-                *c = *z;
-            }
-            ([a, b, c, d], [x, y, z, w]) => {
-                *a = *x;
-                *b = *y;
-                *c = *z;
-                *d = *w;
-            }
-            (f, values) => f.copy_from_slice(values),
-        }
+        copy_short(&mut self.f[dst..dst + values.len()], values);
     }
 
     /// Read the slots from `src` into `out`.
     #[inline]
     pub(crate) fn store_into(&self, src: usize, out: &mut [f64]) {
-        let f = &self.f[src..src + out.len()];
-        match (out, f) {
-            ([a, b, c], [x, y, z]) => {
-                *a = *x;
-                *b = *y;
-                *c = *z;
-            }
-            ([a, b, c, d], [x, y, z, w]) => {
-                *a = *x;
-                *b = *y;
-                *c = *z;
-                *d = *w;
-            }
-            (out, f) => out.copy_from_slice(f),
-        }
+        copy_short(out, &self.f[src..src + out.len()]);
     }
 
     pub(crate) fn fail(&mut self, e: ExecError) {
         if self.err.is_none() {
             self.err = Some(Box::new(e));
         }
+    }
+}
+
+/// Copy between equal-length slices, straight-line for robot vector sizes
+/// (for the same reason as `Frame::copy`).
+#[inline(always)]
+fn copy_short(dst: &mut [f64], src: &[f64]) {
+    match (dst, src) {
+        ([a, b, c], [x, y, z]) => (*a, *b, *c) = (*x, *y, *z),
+        ([a, b, c, d], [x, y, z, w]) => (*a, *b, *c, *d) = (*x, *y, *z, *w),
+        (dst, src) => dst.copy_from_slice(src),
     }
 }
 

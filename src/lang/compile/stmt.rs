@@ -1248,17 +1248,10 @@ fn sequence(mut stmts: Vec<S>) -> S {
 /// Whether evaluating `e` may assign to a variable of the enclosing scope.
 fn may_assign(e: &TExpr) -> bool {
     let mut found = false;
-    let b = Block {
-        stmts: vec![Stmt::Expr(e.clone())],
-        tail: None,
-    };
-    crate::lang::ir::visit_exprs(&b, &mut |x: &TExpr| {
-        if let Expr::If(_, t, f) = &x.kind {
-            found |= has_assign(t) || has_assign(f);
-        }
-        if let Expr::Block(inner) = &x.kind {
-            found |= has_assign(inner);
-        }
+    crate::lang::ir::visit_expr(e, &mut |x: &TExpr| match &x.kind {
+        Expr::If(_, t, f) => found |= has_assign(t) || has_assign(f),
+        Expr::Block(inner) => found |= has_assign(inner),
+        _ => {}
     });
     found
 }
