@@ -542,7 +542,7 @@ impl<'a> Checker<'a> {
                     return if matches!(x.lhs, RExpr::Variable(..)) {
                         None
                     } else {
-                        unsupported(self, vspan_or(self, &x.lhs))
+                        unsupported(self, self.span(x.lhs.start_position()))
                     };
                 };
                 let base_ty = cx.locals[id.0 as usize].ty;
@@ -583,10 +583,6 @@ impl<'a> Checker<'a> {
             _ => None,
         }
     }
-}
-
-fn vspan_or(c: &Checker<'_>, e: &RExpr) -> Span {
-    c.span(e.start_position())
 }
 
 /// How an `if` expression's value is used.
