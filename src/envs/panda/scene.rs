@@ -20,6 +20,11 @@ const FINGER_DAMPING: f32 = 1.0e2;
 /// PyBullet's default lateral friction, which panda_gym keeps for the table
 /// and the cubes. Friction is multiplied pairwise, as PyBullet does.
 const DEFAULT_FRICTION: f32 = 0.5;
+/// The robot's links feel no gravity: the Panda's own controller
+/// compensates it, and in rapier it otherwise shows as a pose error of a
+/// few millimetres that the position motors cannot remove with one solver
+/// substep.
+const GRAVITY_SCALE: f32 = 0.0;
 
 /// An object of a task.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -115,7 +120,7 @@ impl Scene {
             &mut bodies,
         );
         let floor = bodies.insert(RigidBodyBuilder::fixed().translation(vector![0.0, 0.0, -0.45]));
-        colliders.insert_with_parent(ColliderBuilder::cuboid(3.0, 3.0, 0.05), floor, &mut bodies);
+        colliders.insert_with_parent(ColliderBuilder::cuboid(1.5, 1.5, 0.05), floor, &mut bodies);
 
         // The arm. Bodies are placed by the multibody's forward kinematics.
         let base = bodies.insert(RigidBodyBuilder::fixed().translation(vector![
@@ -138,6 +143,7 @@ impl Scene {
             let link = bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .additional_mass(j.mass as f32)
+                    .gravity_scale(GRAVITY_SCALE)
                     .angular_damping(0.0)
                     .linear_damping(0.0),
             );
@@ -190,7 +196,11 @@ impl Scene {
 
         // The hand, fixed to the flange.
         let h = &m.hand;
-        let hand = bodies.insert(RigidBodyBuilder::dynamic().additional_mass(h.mass as f32));
+        let hand = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .additional_mass(h.mass as f32)
+                .gravity_scale(GRAVITY_SCALE),
+        );
         colliders.insert_with_parent(
             ColliderBuilder::cuboid(
                 h.half_extents[0] as f32,
@@ -221,6 +231,7 @@ impl Scene {
             let finger = bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .additional_mass(h.finger_mass as f32)
+                    .gravity_scale(GRAVITY_SCALE)
                     .ccd_enabled(false),
             );
             colliders.insert_with_parent(
@@ -304,15 +315,21 @@ impl Scene {
         }
 
         // Contacts may sink at most 0.2 mm (rapier's default is 1 mm, as
-        // much as the tests' tolerance).
+        // much as the tests' tolerance). rapier's "solver iterations" are
+        // substeps, each recomputing the multibody's mass matrix — most of
+        // a step's cost — so there is one, with two PGS iterations in it
+        // and extra friction iterations, which are what keeps a grasped
+        // cube from creeping out of the fingers.
         let params = IntegrationParameters {
             dt: PHYSICS_DT as f32,
             normalized_allowed_linear_error: 0.0002,
             contact_natural_frequency: 500.0,
-            num_solver_iterations: std::num::NonZeroUsize::new(8).expect("non-zero"),
+            num_solver_iterations: std::num::NonZeroUsize::MIN,
+            num_internal_pgs_iterations: 2,
             num_additional_friction_iterations: 8,
             ..IntegrationParameters::default()
         };
+
         Scene {
             model: m,
             pipeline: PhysicsPipeline::new(),
