@@ -138,7 +138,28 @@ pub fn solve(
 }
 
 /// `min ½ xᵀPx + cᵀx` subject to `lo − q ≤ x ≤ hi − q`.
+///
+/// When the unconstrained minimiser `−P⁻¹c` is feasible it is the QP's
+/// solution (the problem is convex), and one 7×7 Cholesky solve costs far
+/// less than an interior-point run; clarabel is called only when a limit
+/// binds.
 fn qp(
+    p: &DMatrix<f64>,
+    c: &DVector<f64>,
+    lo: &[f64; 7],
+    hi: &[f64; 7],
+    q: &[f64; 7],
+) -> Result<[f64; 7], IkError> {
+    if let Some(chol) = p.clone().cholesky() {
+        let x = chol.solve(&(-c));
+        if (0..7).all(|i| x[i].is_finite() && lo[i] - q[i] <= x[i] && x[i] <= hi[i] - q[i]) {
+            return Ok(std::array::from_fn(|i| x[i]));
+        }
+    }
+    qp_constrained(p, c, lo, hi, q)
+}
+
+fn qp_constrained(
     p: &DMatrix<f64>,
     c: &DVector<f64>,
     lo: &[f64; 7],
