@@ -27,18 +27,30 @@ def push(i):
     g, o, t = i["gripper_position"], i["object_position"], i["target_position"]
     to_target = t - o
     flat = np.array([to_target[0], to_target[1], 0.0])
-    d = normalize(flat)
-    behind = o - d * 0.06
-    offset = behind - g
-    lateral = norm(np.array([offset[0], offset[1], 0.0]))
-    if norm(flat) < 0.01:
+    distance = norm(flat)
+    if distance < 0.01:
         return np.zeros(3)
-    if lateral > 0.015:
-        waypoint = np.array([behind[0], behind[1], o[2] + 0.06])
-        return clip(waypoint - g, -0.05, 0.05)
-    if g[2] > o[2] + 0.01:
-        return clip(behind - g, -0.05, 0.05)
-    return clip(d * min(norm(flat), 0.05) + np.array([0.0, 0.0, o[2] - g[2]]), -0.05, 0.05)
+    d = normalize(flat)
+    contact = o - d * 0.035
+    rel = g - o
+    rel_flat = np.array([rel[0], rel[1], 0.0])
+    along = float(np.dot(rel_flat, d))
+    side = norm(rel_flat - d * along)
+    low = g[2] < o[2] + 0.03
+    if along < -0.025 and side < 0.02 and low:
+        aim = contact + d * min(distance, 0.015)
+        move = np.array([aim[0], aim[1], o[2]]) - g
+        return clip(move, -0.015, 0.015)
+    approach = o - d * 0.05
+    if low and along < -0.03:
+        return clip(np.array([approach[0], approach[1], o[2]]) - g, -0.03, 0.03)
+    if low and norm(rel_flat) < 0.07:
+        return np.array([0.0, 0.0, 0.05])
+    hover = np.array([approach[0], approach[1], o[2] + 0.08])
+    to_hover = hover - g
+    if norm(np.array([to_hover[0], to_hover[1], 0.0])) > 0.01:
+        return clip(to_hover, -0.05, 0.05)
+    return clip(np.array([approach[0], approach[1], o[2]]) - g, -0.05, 0.05)
 
 
 def slide(i):
@@ -95,7 +107,7 @@ def _carry(g, w, cube, target):
         out[:3] = clip(goal - cube, -0.05, 0.05)
         out[3] = -0.05
     elif horizontal > 0.02 and w < 0.07 and g[2] < 0.1:
-        out[:3] = np.array([0.0, 0.0, 0.05])
+        out[:3] = np.array([0.0, 0.0, 0.0 if w < 0.06 else 0.05])
         out[3] = 0.05
     elif horizontal > 0.02:
         out[:3] = clip(cube + np.array([0.0, 0.0, 0.05]) - g, -0.05, 0.05)

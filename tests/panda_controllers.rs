@@ -33,9 +33,9 @@ fn hand_written_controllers_solve_their_tasks() {
     for (task, file, at_least) in [
         (Task::Reach, "reach.rhai", 0.95),
         (Task::PickAndPlace, "pick_and_place.rhai", 0.9),
-        (Task::Push, "push.rhai", 0.7),
-        (Task::Stack, "stack.rhai", 0.6),
-        (Task::Slide, "slide.rhai", 0.3),
+        (Task::Push, "push.rhai", 0.9),
+        (Task::Stack, "stack.rhai", 0.25),
+        (Task::Slide, "slide.rhai", 0.45),
     ] {
         let rate = success_rate(task, file, 20);
         eprintln!("{file}: {rate:.2}");

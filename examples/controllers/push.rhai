@@ -1,22 +1,41 @@
-// PandaPush: go behind the cube (on the side away from the target), lower
-// to cube height, then push through the cube towards the target.
+// PandaPush: come down behind the cube (on the side away from the target),
+// then keep pushing it towards the target, aiming each step at the point
+// just behind the cube on the cube-target line, so the push corrects the
+// cube's drift instead of running off the line.
 fn controller(gripper_position, object_position, target_position) {
     let to_target = target_position - object_position;
     let flat = [to_target.x, to_target.y, 0.0];
-    let dir = normalize(flat);
-    let behind = object_position - dir * 0.06;
-    let offset = behind - gripper_position;
-    let lateral = norm([offset.x, offset.y, 0.0]);
-    if norm(flat) < 0.01 {
+    let distance = norm(flat);
+    if distance < 0.01 {
         return zeros(3);                         // already there
     }
-    if lateral > 0.015 {
-        // travel above the table, then come down behind the cube
-        let waypoint = [behind.x, behind.y, object_position.z + 0.06];
-        return clip(waypoint - gripper_position, -0.05, 0.05);
+    let dir = normalize(flat);
+    let contact = object_position - dir * 0.035; // cube half-width + pad + margin
+    let rel = gripper_position - object_position;
+    let along = dot([rel.x, rel.y, 0.0], dir);
+    let side = norm([rel.x, rel.y, 0.0] - dir * along);
+    let low = gripper_position.z < object_position.z + 0.03;
+    if along < -0.025 && side < 0.02 && low {
+        // pushing, slowly, so the cube moves with the pad instead of
+        // being struck
+        let aim = contact + dir * min(distance, 0.015);
+        let move = [aim.x, aim.y, object_position.z] - gripper_position;
+        return clip(move, -0.015, 0.015);
     }
-    if gripper_position.z > object_position.z + 0.01 {
-        return clip(behind - gripper_position, -0.05, 0.05);
+    let approach = object_position - dir * 0.05;
+    if low && along < -0.03 {
+        // low and behind the cube but off the line: slide onto it
+        return clip([approach.x, approach.y, object_position.z] - gripper_position, -0.03, 0.03);
     }
-    clip(dir * min(norm(flat), 0.05) + [0.0, 0.0, object_position.z - gripper_position.z], -0.05, 0.05)
+    if low && norm([rel.x, rel.y, 0.0]) < 0.07 {
+        return [0.0, 0.0, 0.05];                 // rise clear of the cube first
+    }
+    // travel well above the cube (the arm overshoots when it stops), then
+    // come straight down behind it
+    let hover = [approach.x, approach.y, object_position.z + 0.08];
+    let to_hover = hover - gripper_position;
+    if norm([to_hover.x, to_hover.y, 0.0]) > 0.01 {
+        return clip(to_hover, -0.05, 0.05);
+    }
+    clip([approach.x, approach.y, object_position.z] - gripper_position, -0.05, 0.05)
 }

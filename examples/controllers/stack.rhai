@@ -12,8 +12,10 @@ fn carry(gripper_position, gripper_finger_distance, cube, target) {
         out.xyz = clip(goal - cube, -0.05, 0.05);
         out[3] = -0.05;
     } else if horizontal > 0.02 && gripper_finger_distance < 0.07 && gripper_position.z < 0.1 {
-        // let go of anything and rise before travelling
-        out.xyz = [0.0, 0.0, 0.05];
+        // let go of anything, then rise before travelling (rising with
+        // the fingers still closed would lift the cube just placed)
+        let up = if gripper_finger_distance < 0.06 { 0.0 } else { 0.05 };
+        out.xyz = [0.0, 0.0, up];
         out[3] = 0.05;
     } else if horizontal > 0.02 {
         let hover = cube + [0.0, 0.0, 0.05];
