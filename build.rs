@@ -1,0 +1,55 @@
+//! Makes MuJoCo's shared library available: fetched from the `mujoco`
+//! wheel into `third_party/mujoco/lib` when it is not there yet, and put on
+//! every binary's run-time search path (rpath), so `cargo run`, `cargo test`
+//! and `target/*/lingo` work with no manual step and no system install.
+//!
+//! mujoco-rs's own build script only emits link flags (it finds them with
+//! pkg-config, pointed at `third_party/mujoco/mujoco.pc` by
+//! `.cargo/config.toml`); linking happens after this script has run.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const VERSION: &str = "3.17.0";
+
+fn main() {
+    println!("cargo::rerun-if-changed=third_party/mujoco/fetch.py");
+    println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
+    let lib_dir = match std::env::var("MUJOCO_DYNAMIC_LINK_DIR") {
+        // The user's own MuJoCo: mujoco-rs links it; we only add the rpath.
+        Ok(dir) => PathBuf::from(dir),
+        Err(_) => {
+            let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
+            let dir = root.join("third_party/mujoco/lib");
+            let lib = dir.join(format!("libmujoco.so.{VERSION}"));
+            println!("cargo::rerun-if-changed={}", lib.display());
+            if !lib.is_file() {
+                fetch(&root);
+            }
+            dir
+        }
+    };
+    println!("cargo::rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
+}
+
+fn fetch(root: &std::path::Path) {
+    let script = root.join("third_party/mujoco/fetch.py");
+    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+    let status = Command::new(&python).arg(&script).status();
+    match status {
+        Ok(s) if s.success() => {}
+        Ok(s) => panic!(
+            "fetching MuJoCo {VERSION} failed ({s}): `{python} {}` could not download the \
+             mujoco=={VERSION} wheel or extract libmujoco.so.{VERSION} from it (its output is \
+             above). Either make PyPI reachable for pip, or put libmujoco.so.{VERSION} and a \
+             libmujoco.so symlink into third_party/mujoco/lib, or set MUJOCO_DYNAMIC_LINK_DIR \
+             to a directory holding them.",
+            script.display()
+        ),
+        Err(e) => panic!(
+            "fetching MuJoCo {VERSION} needs Python 3 with pip (`{python}`: {e}). Install \
+             python3, set PYTHON to an interpreter, or put libmujoco.so.{VERSION} and a \
+             libmujoco.so symlink into third_party/mujoco/lib yourself."
+        ),
+    }
+}
