@@ -34,4 +34,5 @@
 pub mod envs;
 pub mod lang;
 pub mod llm;
+pub mod mpc;
 pub mod runtime;

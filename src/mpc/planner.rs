@@ -1,0 +1,125 @@
+//! The planner interface and its settings.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Data, MpcError, Reward};
+
+/// A receding-horizon planner: from the current state, improve the plan;
+/// then say which controls to apply at a time. Predictive sampling is the
+/// first; iLQG or the cross-entropy method implement the same two calls.
+pub trait Planner {
+    /// One planning iteration from `state` under `reward`.
+    fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError>;
+    /// The nominal plan's controls at time `t` into `u`.
+    fn action(&self, t: f64, u: &mut [f64]);
+    /// Return of the nominal plan at the last iteration (for reports).
+    fn nominal_return(&self) -> f64;
+}
+
+/// Predictive-sampling settings, readable from TOML. Every field has a
+/// default per robot ([`PlannerSettings::quadruped`],
+/// [`PlannerSettings::manipulator`]); a TOML file may set any subset.
+///
+/// ```
+/// use lingo::mpc::PlannerSettings;
+/// let s = PlannerSettings::quadruped().with_toml("samples = 8\nhorizon = 0.2").unwrap();
+/// assert_eq!(s.samples, 8);
+/// assert_eq!(s.knots, PlannerSettings::quadruped().knots);
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerSettings {
+    /// Rollouts per iteration, the unchanged nominal included.
+    pub samples: usize,
+    /// Spline knots over the horizon.
+    pub knots: usize,
+    /// Planning horizon (s).
+    pub horizon: f64,
+    /// Standard deviation of the knot noise, as a fraction of each
+    /// control's range.
+    pub noise: f64,
+    /// Simulated time between planning iterations (s).
+    pub control_interval: f64,
+    /// Worker threads for rollouts (0: one per core).
+    pub threads: usize,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        Self::quadruped()
+    }
+}
+
+impl PlannerSettings {
+    /// Defaults for the quadruped (MuJoCo MPC's quadruped task uses a
+    /// similar horizon and a few spline points).
+    pub fn quadruped() -> Self {
+        Self {
+            samples: 24,
+            knots: 3,
+            horizon: 0.35,
+            noise: 0.04,
+            control_interval: 0.02,
+            threads: 0,
+        }
+    }
+
+    /// Defaults for the arm and hand.
+    pub fn manipulator() -> Self {
+        Self {
+            samples: 24,
+            knots: 4,
+            horizon: 0.4,
+            noise: 0.06,
+            control_interval: 0.02,
+            threads: 0,
+        }
+    }
+
+    /// These settings with the fields a TOML document sets replaced.
+    pub fn with_toml(&self, text: &str) -> Result<Self, MpcError> {
+        let mut table: toml::Table =
+            toml::from_str(&toml::to_string(self).map_err(|e| MpcError::Settings(e.to_string()))?)
+                .map_err(|e| MpcError::Settings(e.to_string()))?;
+        let over: toml::Table =
+            toml::from_str(text).map_err(|e| MpcError::Settings(e.to_string()))?;
+        for (k, v) in over {
+            table.insert(k, v);
+        }
+        let s: Self = table
+            .try_into()
+            .map_err(|e: toml::de::Error| MpcError::Settings(e.to_string()))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Reject settings the planner cannot use.
+    pub fn validate(&self) -> Result<(), MpcError> {
+        let bad = |m: &str| Err(MpcError::Settings(m.into()));
+        if self.samples < 1 {
+            return bad("samples must be at least 1");
+        }
+        if self.knots < 2 {
+            return bad("knots must be at least 2");
+        }
+        if !(self.horizon.is_finite() && self.horizon > 0.0) {
+            return bad("horizon must be positive");
+        }
+        if !(self.noise.is_finite() && self.noise >= 0.0) {
+            return bad("noise must be non-negative");
+        }
+        if !(self.control_interval.is_finite() && self.control_interval > 0.0) {
+            return bad("control_interval must be positive");
+        }
+        Ok(())
+    }
+
+    /// Worker threads to use.
+    pub fn workers(&self) -> usize {
+        match self.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        }
+        .min(self.samples)
+    }
+}

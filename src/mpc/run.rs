@@ -1,0 +1,188 @@
+//! The receding-horizon loop: run the plans of one or more reward programs
+//! in sequence on one simulation, and record the trajectory.
+
+use std::time::{Duration, Instant};
+
+use mujoco_rs::prelude::MjData;
+use serde::Serialize;
+
+use super::sampling::PredictiveSampling;
+use super::{MpcError, MpcRobot, Planner, PlannerSettings};
+use crate::runtime::Plan;
+
+/// One recorded instant (every control interval).
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    /// Simulated time (s).
+    pub time: f64,
+    /// Index of the plan in force.
+    pub plan: usize,
+    /// The robot's metrics.
+    pub metrics: Vec<f64>,
+    /// Weighted value of each term in [`Trajectory::term_names`]; `None`
+    /// where the plan in force has no such term.
+    pub terms: Vec<Option<f64>>,
+}
+
+/// What a run recorded.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Trajectory {
+    /// Names of [`Row::metrics`].
+    pub metric_names: Vec<String>,
+    /// Names of [`Row::terms`]: every term of every plan, in order of
+    /// first appearance.
+    pub term_names: Vec<String>,
+    /// Rows in time order.
+    pub rows: Vec<Row>,
+}
+
+impl Trajectory {
+    /// A metric's column.
+    pub fn metric(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.metric_names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r.metrics[i]).collect())
+    }
+
+    /// Times.
+    pub fn times(&self) -> Vec<f64> {
+        self.rows.iter().map(|r| r.time).collect()
+    }
+
+    /// The trajectory as CSV: time, plan, metrics, then each term's
+    /// weighted value as `reward.NAME` (empty where a plan lacks the term).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("time,plan");
+        for n in &self.metric_names {
+            s.push(',');
+            s.push_str(n);
+        }
+        for n in &self.term_names {
+            s.push_str(",reward.");
+            s.push_str(n);
+        }
+        s.push('\n');
+        for r in &self.rows {
+            s.push_str(&format!("{:.4},{}", r.time, r.plan));
+            for m in &r.metrics {
+                s.push_str(&format!(",{m:.6}"));
+            }
+            for t in &r.terms {
+                match t {
+                    Some(v) => s.push_str(&format!(",{v:.6}")),
+                    None => s.push(','),
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// Figures of a run.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct RunStats {
+    /// Planning iterations.
+    pub iterations: u64,
+    /// Physics steps in rollouts.
+    pub rollout_steps: u64,
+    /// Simulated seconds.
+    pub simulated: f64,
+    /// Wall-clock time spent.
+    pub wall: Duration,
+}
+
+impl RunStats {
+    /// Simulated time over wall-clock time.
+    pub fn real_time_factor(&self) -> f64 {
+        self.simulated / self.wall.as_secs_f64().max(1e-9)
+    }
+}
+
+/// Run `plans` in order on `robot`, each for its duration; the last one
+/// continues until `seconds` of simulated time if that is longer (and a
+/// shorter `seconds` cuts the sequence). `progress` gets the simulated time.
+pub fn run_programs(
+    robot: &dyn MpcRobot,
+    plans: &[Plan],
+    seconds: Option<f64>,
+    settings: &PlannerSettings,
+    seed: u64,
+    mut progress: impl FnMut(f64),
+) -> Result<(Trajectory, RunStats), MpcError> {
+    let model = robot.load()?;
+    let mut data = MjData::new(&model);
+    robot.reset(&model, &mut data, seed);
+    let initial = robot.initial_controls(&model);
+    let mut planner = PredictiveSampling::new(&model, settings.clone(), &initial, seed)?;
+    let rewards = plans
+        .iter()
+        .map(|p| robot.reward(&model, p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut traj = Trajectory {
+        metric_names: robot.metric_names(),
+        ..Trajectory::default()
+    };
+    let columns: Vec<Vec<usize>> = rewards
+        .iter()
+        .map(|r| {
+            r.terms()
+                .iter()
+                .map(
+                    |t| match traj.term_names.iter().position(|n| *n == t.name) {
+                        Some(i) => i,
+                        None => {
+                            traj.term_names.push(t.name.clone());
+                            traj.term_names.len() - 1
+                        }
+                    },
+                )
+                .collect()
+        })
+        .collect();
+    let dt = model.opt().timestep;
+    let interval = (settings.control_interval / dt).round().max(1.0) as usize;
+    let planned: f64 = plans.iter().map(|p| p.duration).sum();
+    let total = seconds.unwrap_or(planned);
+    let start = Instant::now();
+    let mut stats = RunStats::default();
+    let (mut metrics, mut values) = (Vec::new(), Vec::new());
+    let mut u = vec![0.0; initial.len()];
+    let mut plan_end = 0.0;
+    for (index, reward) in rewards.iter().enumerate() {
+        let last = index + 1 == rewards.len();
+        plan_end += plans[index].duration;
+        let until = if last { total } else { plan_end.min(total) };
+        while data.time() < until - 1e-9 {
+            planner.iterate(&data, reward)?;
+            stats.iterations += 1;
+            for _ in 0..interval {
+                planner.action(data.time(), &mut u);
+                data.ctrl_mut().copy_from_slice(&u);
+                data.step();
+            }
+            if !data.qpos().iter().all(|q| q.is_finite()) {
+                return Err(MpcError::Diverged { time: data.time() });
+            }
+            robot.metrics(&model, &data, &mut metrics);
+            reward.eval_terms(&data, &mut values);
+            let mut terms = vec![None; traj.term_names.len()];
+            for (v, &c) in values.iter().zip(&columns[index]) {
+                terms[c] = Some(*v);
+            }
+            traj.rows.push(Row {
+                time: data.time(),
+                plan: index,
+                metrics: metrics.clone(),
+                terms,
+            });
+            progress(data.time());
+        }
+        if data.time() >= total - 1e-9 {
+            break;
+        }
+    }
+    stats.rollout_steps = planner.rollout_steps;
+    stats.simulated = data.time();
+    stats.wall = start.elapsed();
+    Ok((traj, stats))
+}

@@ -1,0 +1,184 @@
+//! Predictive sampling (Howell et al., "Predictive Sampling: Real-time
+//! Behaviour Synthesis with MuJoCo"): re-sample the nominal spline onto
+//! knots starting now, roll out the nominal and `N − 1` noisy copies in
+//! parallel, keep the best.
+
+use mujoco_rs::prelude::{MjData, MjModel};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::spline::Spline;
+use super::{Data, MpcError, Planner, PlannerSettings, Reward};
+
+/// `mjSTATE_INTEGRATION`: everything `mj_step` reads.
+const STATE: u32 = 16383;
+
+/// The planner. It borrows the model, and keeps one `MjData` per worker
+/// so rollouts never allocate.
+pub struct PredictiveSampling<'m> {
+    model: &'m MjModel,
+    settings: PlannerSettings,
+    ranges: Vec<[f64; 2]>,
+    nominal: Spline,
+    candidates: Vec<Spline>,
+    returns: Vec<f64>,
+    workers: Vec<Data<'m>>,
+    rng: ChaCha8Rng,
+    nominal_return: f64,
+    /// Physics steps taken in rollouts, for throughput figures.
+    pub rollout_steps: u64,
+}
+
+impl<'m> PredictiveSampling<'m> {
+    /// A planner whose nominal holds `initial` controls.
+    pub fn new(
+        model: &'m MjModel,
+        settings: PlannerSettings,
+        initial: &[f64],
+        seed: u64,
+    ) -> Result<Self, MpcError> {
+        settings.validate()?;
+        let nu = model.ffi().nu as usize;
+        if initial.len() != nu {
+            return Err(MpcError::Settings(format!(
+                "{} initial controls for {nu} actuators",
+                initial.len()
+            )));
+        }
+        let ranges = model.actuator_ctrlrange().to_vec();
+        let spacing = settings.horizon / (settings.knots - 1) as f64;
+        let nominal = Spline::constant(0.0, spacing, settings.knots, initial);
+        let workers = (0..settings.workers())
+            .map(|_| MjData::new(model))
+            .collect();
+        Ok(Self {
+            model,
+            candidates: vec![nominal.clone(); settings.samples],
+            returns: vec![0.0; settings.samples],
+            nominal,
+            ranges,
+            workers,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            settings,
+            nominal_return: 0.0,
+            rollout_steps: 0,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &PlannerSettings {
+        &self.settings
+    }
+
+    fn sample_candidates(&mut self, now: f64) {
+        self.nominal = self.nominal.shifted(now);
+        let nu = self.nominal.nu;
+        for (i, c) in self.candidates.iter_mut().enumerate() {
+            c.clone_from(&self.nominal);
+            if i == 0 {
+                continue;
+            }
+            for (j, v) in c.values.iter_mut().enumerate() {
+                let [lo, hi] = self.ranges[j % nu];
+                *v = (*v + gaussian(&mut self.rng) * self.settings.noise * (hi - lo)).clamp(lo, hi);
+            }
+        }
+    }
+}
+
+/// A standard normal sample (Box–Muller; rand's distributions crate would
+/// be a dependency for two lines).
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(1e-300);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// Roll `plan` out from `state` in `data` for `steps` steps; the summed
+/// reward times the time step, or −∞ when the state blows up.
+fn rollout(
+    data: &mut Data,
+    state: &Data,
+    plan: &Spline,
+    reward: &Reward,
+    steps: usize,
+    dt: f64,
+) -> f64 {
+    if data.copy_state_from_data(state, STATE).is_err() {
+        return f64::NEG_INFINITY;
+    }
+    let mut total = 0.0;
+    let mut u = vec![0.0; plan.nu];
+    for _ in 0..steps {
+        plan.eval(data.time(), &mut u);
+        data.ctrl_mut().copy_from_slice(&u);
+        data.step();
+        total += reward.eval(data) * dt;
+    }
+    if total.is_finite() && data.qpos().iter().all(|q| q.is_finite()) {
+        total
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+impl Planner for PredictiveSampling<'_> {
+    fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError> {
+        let dt = self.model.opt().timestep;
+        let steps = (self.settings.horizon / dt).round().max(1.0) as usize;
+        self.sample_candidates(state.time());
+        // Workers take candidates one at a time from a shared counter, so a
+        // rollout slowed by contacts does not leave the other worker idle.
+        let next = AtomicUsize::new(0);
+        let candidates = &self.candidates;
+        let results: Vec<Vec<(usize, f64)>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = self
+                .workers
+                .iter_mut()
+                .map(|data| {
+                    let next = &next;
+                    scope.spawn(move || {
+                        let mut out = Vec::new();
+                        loop {
+                            let i = next.fetch_add(1, Ordering::Relaxed);
+                            let Some(plan) = candidates.get(i) else { break };
+                            out.push((i, rollout(data, state, plan, reward, steps, dt)));
+                        }
+                        out
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_default())
+                .collect()
+        });
+        self.returns.fill(f64::NEG_INFINITY);
+        for (i, r) in results.into_iter().flatten() {
+            self.returns[i] = r;
+        }
+        self.rollout_steps += (steps * self.candidates.len()) as u64;
+        let (best, &value) = self
+            .returns
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .expect("at least one sample");
+        if !value.is_finite() {
+            return Err(MpcError::Diverged { time: state.time() });
+        }
+        self.nominal = self.candidates[best].clone();
+        self.nominal_return = value;
+        Ok(())
+    }
+
+    fn action(&self, t: f64, u: &mut [f64]) {
+        self.nominal.eval(t, u);
+    }
+
+    fn nominal_return(&self) -> f64 {
+        self.nominal_return
+    }
+}

@@ -1,0 +1,337 @@
+//! L2R's tasks and their success criteria, as checks over a recorded
+//! trajectory. Each check reports the quantity it measured.
+
+use super::run::Trajectory;
+use super::RobotKind;
+
+/// A task: its name, robot, instruction and check.
+pub struct Task {
+    /// CLI name.
+    pub name: &'static str,
+    /// The robot it runs on.
+    pub robot: RobotKind,
+    /// L2R's instruction.
+    pub instruction: &'static str,
+    /// The hand-written reward program for it, under `examples/rewards/`.
+    pub example: &'static str,
+    check: fn(&Trajectory) -> Verdict,
+}
+
+/// The outcome of a check.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// Whether the criterion holds.
+    pub success: bool,
+    /// What was measured, e.g. "final heading 0.05 rad from east".
+    pub measured: String,
+}
+
+impl Task {
+    /// Check a trajectory.
+    pub fn check(&self, t: &Trajectory) -> Verdict {
+        if t.rows.is_empty() {
+            return Verdict {
+                success: false,
+                measured: "empty trajectory".into(),
+            };
+        }
+        (self.check)(t)
+    }
+}
+
+fn col(t: &Trajectory, name: &str) -> Vec<f64> {
+    t.metric(name).unwrap_or_default()
+}
+
+/// Values over the last `seconds` of the run.
+fn tail(t: &Trajectory, name: &str, seconds: f64) -> Vec<f64> {
+    let end = t.rows.last().map_or(0.0, |r| r.time);
+    t.rows
+        .iter()
+        .zip(col(t, name))
+        .filter(|(r, _)| r.time >= end - seconds - 1e-9)
+        .map(|(_, v)| v)
+        .collect()
+}
+
+fn last(t: &Trajectory, name: &str) -> f64 {
+    col(t, name).last().copied().unwrap_or(f64::NAN)
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn min(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+fn angle_to(a: f64, target: f64) -> f64 {
+    (a - target + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
+fn verdict(success: bool, measured: String) -> Verdict {
+    Verdict { success, measured }
+}
+
+fn face(t: &Trajectory, heading: f64, what: &str) -> Verdict {
+    let err = angle_to(last(t, "yaw"), heading).abs();
+    let upright = last(t, "up_z");
+    verdict(
+        err < 0.3 && upright > 0.8,
+        format!("final heading {err:.2} rad from {what}, torso up-vector z {upright:.2}"),
+    )
+}
+
+fn lifted(t: &Trajectory, foot: &str, height: f64) -> Verdict {
+    let h = mean(&tail(t, &format!("{foot}_foot_height"), 1.0));
+    verdict(
+        h > height,
+        format!("{foot} foot {h:.3} m up on average over the last second (needs {height} m)"),
+    )
+}
+
+/// The quadruped's tasks.
+pub const QUADRUPED_TASKS: &[Task] = &[
+    Task {
+        name: "face-sunrise",
+        robot: RobotKind::Quadruped,
+        instruction: "Face the sunrise",
+        example: "quadruped_face_sunrise.rhai",
+        check: |t| face(t, 0.0, "east"),
+    },
+    Task {
+        name: "face-sunset",
+        robot: RobotKind::Quadruped,
+        instruction: "Face the sunset",
+        example: "quadruped_face_sunset.rhai",
+        check: |t| face(t, std::f64::consts::PI, "west"),
+    },
+    Task {
+        name: "sit-down",
+        robot: RobotKind::Quadruped,
+        instruction: "Sit down",
+        example: "quadruped_sit_down.rhai",
+        check: |t| {
+            let h = mean(&tail(t, "torso_height", 0.5));
+            let start = col(t, "torso_height")[0];
+            let roll = last(t, "roll").abs();
+            verdict(
+                h < start - 0.08 && roll < 0.3,
+                format!("torso from {start:.2} m to {h:.2} m, roll {roll:.2} rad"),
+            )
+        },
+    },
+    Task {
+        name: "roll-over",
+        robot: RobotKind::Quadruped,
+        instruction: "Roll over",
+        example: "quadruped_roll_over.rhai",
+        check: |t| {
+            let up = mean(&tail(t, "up_z", 0.5));
+            verdict(
+                up < -0.7,
+                format!("torso up-vector z {up:.2} over the last 0.5 s (belly up is −1)"),
+            )
+        },
+    },
+    Task {
+        name: "spin-fast",
+        robot: RobotKind::Quadruped,
+        instruction: "Spin as fast as you can",
+        example: "quadruped_spin_fast.rhai",
+        check: |t| {
+            let w = mean(&tail(t, "yaw_rate", 1.0)).abs();
+            verdict(
+                w > 1.5,
+                format!("mean yaw rate {w:.2} rad/s over the last second"),
+            )
+        },
+    },
+    Task {
+        name: "lift-front-right-paw",
+        robot: RobotKind::Quadruped,
+        instruction: "Lift the front right paw",
+        example: "quadruped_lift_paw.rhai",
+        check: |t| lifted(t, "front_right", 0.08),
+    },
+    Task {
+        name: "lift-paw-higher",
+        robot: RobotKind::Quadruped,
+        instruction: "Lift the front right paw higher",
+        example: "quadruped_lift_paw_higher.rhai",
+        check: |t| lifted(t, "front_right", 0.16),
+    },
+    Task {
+        name: "spin-with-lifted-paws",
+        robot: RobotKind::Quadruped,
+        instruction: "Spin with the front left and back right paws lifted",
+        example: "quadruped_spin_lifted_paws.rhai",
+        check: |t| {
+            let w = mean(&tail(t, "yaw_rate", 1.0)).abs();
+            let a = mean(&tail(t, "front_left_foot_height", 1.0));
+            let b = mean(&tail(t, "back_right_foot_height", 1.0));
+            verdict(
+                w > 1.0 && a > 0.05 && b > 0.05,
+                format!(
+                    "yaw rate {w:.2} rad/s, front left {a:.3} m, back right {b:.3} m (last second)"
+                ),
+            )
+        },
+    },
+    Task {
+        name: "stand-on-hind-legs",
+        robot: RobotKind::Quadruped,
+        instruction: "Stand up on the two back feet and keep balance",
+        example: "quadruped_stand_hind_legs.rhai",
+        check: |t| {
+            let h = tail(t, "torso_height", 1.0);
+            let p = tail(t, "pitch", 1.0);
+            let (hm, pm) = (min(&h), min(&p));
+            verdict(hm > 0.5 && pm > 1.0, format!("torso at least {hm:.2} m up and pitched at least {pm:.2} rad over the last second"))
+        },
+    },
+];
+
+/// Every task: the quadruped's, then the manipulator's.
+pub fn all() -> impl Iterator<Item = &'static Task> {
+    QUADRUPED_TASKS.iter().chain(MANIPULATOR_TASKS)
+}
+
+/// A task by name.
+pub fn task(name: &str) -> Option<&'static Task> {
+    all().find(|t| t.name == name)
+}
+
+/// The longest stretch (s) during which every one of `names` stays above
+/// `height`.
+fn held_above(t: &Trajectory, names: &[&str], height: f64) -> f64 {
+    let cols: Vec<Vec<f64>> = names.iter().map(|n| col(t, n)).collect();
+    let (mut best, mut since): (f64, Option<f64>) = (0.0, None);
+    for (i, r) in t.rows.iter().enumerate() {
+        if cols.iter().all(|c| c.get(i).is_some_and(|v| *v > height)) {
+            let s = *since.get_or_insert(r.time);
+            best = best.max(r.time - s);
+        } else {
+            since = None;
+        }
+    }
+    best
+}
+
+/// The manipulator's tasks.
+pub const MANIPULATOR_TASKS: &[Task] = &[
+    Task {
+        name: "touch-apple",
+        robot: RobotKind::Manipulator,
+        instruction: "Touch the apple",
+        example: "manipulator_touch_apple.rhai",
+        check: |t| {
+            let touched = col(t, "apple_touched").iter().any(|v| *v > 0.5);
+            verdict(
+                touched,
+                format!(
+                    "the hand {} the apple",
+                    if touched { "touched" } else { "never touched" }
+                ),
+            )
+        },
+    },
+    Task {
+        name: "lift-apple",
+        robot: RobotKind::Manipulator,
+        instruction: "Lift the apple to 0.5 m",
+        example: "manipulator_lift_apple.rhai",
+        check: |t| {
+            let s = held_above(t, &["apple_height"], 0.4);
+            verdict(
+                s >= 1.0,
+                format!("apple above 0.4 m for {s:.2} s at a stretch (needs 1 s)"),
+            )
+        },
+    },
+    Task {
+        name: "move-apple-to-bowl",
+        robot: RobotKind::Manipulator,
+        instruction: "Move the apple to the bowl",
+        example: "manipulator_apple_to_bowl.rhai",
+        check: |t| {
+            let d = last(t, "apple_bowl_distance");
+            verdict(
+                d < 0.1,
+                format!("apple {d:.3} m from the bowl at the end (needs < 0.1 m)"),
+            )
+        },
+    },
+    Task {
+        name: "place-box-upright",
+        robot: RobotKind::Manipulator,
+        instruction: "Place the box upright",
+        example: "manipulator_box_upright.rhai",
+        check: |t| {
+            let z = last(t, "box_up_z").abs();
+            verdict(
+                z < 0.3,
+                format!(
+                    "box z axis {:.0}° from the table plane at the end",
+                    z.asin().to_degrees()
+                ),
+            )
+        },
+    },
+    Task {
+        name: "flip-box",
+        robot: RobotKind::Manipulator,
+        instruction: "Flip the box",
+        example: "manipulator_flip_box.rhai",
+        check: |t| {
+            let z = last(t, "box_up_z");
+            verdict(
+                z < -0.7,
+                format!("box up vector z {z:.2} at the end (upside down is −1)"),
+            )
+        },
+    },
+    Task {
+        name: "lift-apple-and-banana",
+        robot: RobotKind::Manipulator,
+        instruction: "Lift the apple and the banana together",
+        example: "manipulator_lift_two.rhai",
+        check: |t| {
+            let s = held_above(t, &["apple_height", "banana_height"], 0.4);
+            verdict(
+                s >= 1.0,
+                format!("both above 0.4 m for {s:.2} s at a stretch (needs 1 s)"),
+            )
+        },
+    },
+    Task {
+        name: "turn-on-faucet",
+        robot: RobotKind::Manipulator,
+        instruction: "Turn on the faucet",
+        example: "manipulator_turn_on_faucet.rhai",
+        check: |t| {
+            let f = col(t, "faucet_fraction")
+                .iter()
+                .copied()
+                .fold(0.0, f64::max);
+            verdict(
+                f >= 0.95,
+                format!("valve turned {:.0}° at most (needs 90°)", f * 90.0),
+            )
+        },
+    },
+    Task {
+        name: "open-drawer",
+        robot: RobotKind::Manipulator,
+        instruction: "Open the drawer",
+        example: "manipulator_open_drawer.rhai",
+        check: |t| {
+            let f = last(t, "drawer_fraction");
+            verdict(
+                f >= 0.9,
+                format!("drawer {:.0}% open at the end (needs 90%)", f * 100.0),
+            )
+        },
+    },
+];
