@@ -1,4 +1,11 @@
-//! The L2R dexterous manipulator (arm and hand) and its reward API.
+//! The L2R dexterous manipulator (arm and hand) and its reward API: the
+//! schema, the MJCF scene (`manipulator.xml`) and the reward terms its
+//! programs set ([`reward`]).
+
+mod reward;
+mod robot;
+
+pub use robot::Manipulator;
 
 use crate::lang::schema::{function, param, FunctionKind, ProgramKind, Schema, ValueType};
 

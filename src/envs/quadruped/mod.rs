@@ -1,4 +1,11 @@
-//! The L2R quadruped and its reward API.
+//! The L2R quadruped and its reward API: the schema, the MJCF model
+//! (`quadruped.xml`), and the reward terms its programs set
+//! ([`reward`]).
+
+mod reward;
+mod robot;
+
+pub use robot::Quadruped;
 
 use crate::lang::schema::{function, param, FunctionKind, Schema, ValueType};
 

@@ -1,0 +1,338 @@
+//! The quadruped's reward terms with L2R's semantics: defaults, then each
+//! setter call of a plan sets targets (and so enables terms) or, with
+//! `()`, disables them. Default weights follow L2R's table: CoM xy 0.3,
+//! height 1.0, yaw 0.3, pitch 0.6, roll 0.1, forward and sideways velocity
+//! 0.1, yaw speed 0.1, foot x/y 1, foot z 2; plus small balance, effort and
+//! posture regularisers.
+
+use mujoco_rs::prelude::MjModel;
+
+use super::robot::{euler, to_body, torso_frame, yaw_rate, Ids, FOOT_RADIUS, STAND};
+use super::FEET;
+use crate::lang::compile::ArgValue;
+use crate::mpc::reward::Residual;
+use crate::mpc::{Data, MpcError, Reward, Term};
+use crate::runtime::{Plan, TermCall};
+
+/// Nominal foot positions in the torso frame (x, y): under the hips.
+const NOMINAL: [[f64; 2]; 4] = [[0.2, 0.15], [-0.2, 0.15], [0.2, -0.15], [-0.2, -0.15]];
+
+/// A foot's periodic stepping, as `set_feet_stepping_parameters` sets it.
+#[derive(Clone, Copy, Debug)]
+struct Stepping {
+    frequency: f64,
+    air_ratio: f64,
+    phase: f64,
+    up_down: f64,
+    forward_back: f64,
+}
+
+impl Stepping {
+    fn angle(&self, t: f64) -> f64 {
+        std::f64::consts::TAU * (self.frequency * t + self.phase)
+    }
+
+    /// Foot height target: max(a sin(2π(bt + c)) + k, 0) / (1 + k), with
+    /// k = sin(π(air_ratio − ½)) so the foot is up for `air_ratio` of the
+    /// cycle (k = 0, the plain max(a sin, 0), at an air ratio of one half).
+    fn height(&self, t: f64) -> f64 {
+        let k = (std::f64::consts::PI * (self.air_ratio - 0.5)).sin();
+        self.up_down * ((self.angle(t).sin() + k).max(0.0) / (1.0 + k).max(1e-6))
+    }
+
+    fn forward(&self, t: f64) -> f64 {
+        self.forward_back * self.angle(t).cos()
+    }
+}
+
+/// What a term measures.
+#[derive(Clone, Copy, Debug)]
+enum Quantity {
+    Height(f64),
+    Pitch(f64),
+    Roll(f64),
+    Location([f64; 2]),
+    VelocityX(f64),
+    VelocityY(f64),
+    Heading(f64),
+    TurningSpeed(f64),
+    FootZ(usize, f64),
+    FootX(usize, f64),
+    FootY(usize, f64),
+    StepZ(usize, Stepping),
+    StepX(usize, Stepping),
+    Balance,
+    Posture,
+    Effort,
+}
+
+/// The terms in force, by name.
+struct Terms(Vec<(String, f64, Quantity)>);
+
+impl Terms {
+    fn set(&mut self, name: &str, weight: f64, q: Quantity) {
+        match self.0.iter_mut().find(|(n, _, _)| n == name) {
+            Some(slot) => *slot = (name.into(), weight, q),
+            None => self.0.push((name.into(), weight, q)),
+        }
+    }
+
+    fn remove(&mut self, name: &str) {
+        self.0.retain(|(n, _, _)| n != name);
+    }
+
+    fn defaults() -> Terms {
+        let mut t = Terms(Vec::new());
+        t.set("torso_height", 1.0, Quantity::Height(0.3));
+        t.set("torso_pitch", 0.6, Quantity::Pitch(0.0));
+        t.set("torso_roll", 0.1, Quantity::Roll(0.0));
+        t.set("torso_velocity_x", 0.1, Quantity::VelocityX(0.0));
+        t.set("torso_velocity_y", 0.1, Quantity::VelocityY(0.0));
+        t.set("turning_speed", 0.1, Quantity::TurningSpeed(0.0));
+        t.set("balance", 0.3, Quantity::Balance);
+        t.set("posture", 0.02, Quantity::Posture);
+        t.set("effort", 1e-5, Quantity::Effort);
+        t
+    }
+}
+
+fn float(call: &TermCall, name: &str) -> Option<f64> {
+    call.args
+        .iter()
+        .find(|(n, _)| n == name)
+        .and_then(|(_, v)| match v {
+            ArgValue::Float(f) => Some(*f),
+            ArgValue::Int(i) => Some(*i as f64),
+            _ => None,
+        })
+}
+
+fn vec2(call: &TermCall, name: &str) -> Option<[f64; 2]> {
+    call.args
+        .iter()
+        .find(|(n, _)| n == name)
+        .and_then(|(_, v)| match v {
+            ArgValue::Vec(v) if v.len() == 2 => Some([v[0], v[1]]),
+            _ => None,
+        })
+}
+
+fn foot(call: &TermCall) -> Result<usize, MpcError> {
+    let name = call.args.iter().find_map(|(n, v)| match (n.as_str(), v) {
+        ("foot_name", ArgValue::Name(s)) => Some(s.as_str()),
+        _ => None,
+    });
+    name.and_then(|n| FEET.iter().position(|f| *f == n))
+        .ok_or_else(|| MpcError::BadCall {
+            function: call.function.clone(),
+            message: "no valid foot_name".into(),
+        })
+}
+
+fn apply(terms: &mut Terms, call: &TermCall) -> Result<(), MpcError> {
+    match call.function.as_str() {
+        "set_torso_targets" => {
+            let mut one = |name: &str, weight: f64, q: Option<Quantity>| match q {
+                Some(q) => terms.set(name, weight, q),
+                None => terms.remove(name),
+            };
+            one(
+                "torso_height",
+                1.0,
+                float(call, "target_torso_height").map(Quantity::Height),
+            );
+            one(
+                "torso_pitch",
+                0.6,
+                float(call, "target_torso_pitch").map(Quantity::Pitch),
+            );
+            one(
+                "torso_roll",
+                0.1,
+                float(call, "target_torso_roll").map(Quantity::Roll),
+            );
+            one(
+                "torso_location",
+                0.3,
+                vec2(call, "target_torso_location_xy").map(Quantity::Location),
+            );
+            let v = vec2(call, "target_torso_velocity_xy");
+            one(
+                "torso_velocity_x",
+                0.1,
+                v.map(|v| Quantity::VelocityX(v[0])),
+            );
+            one(
+                "torso_velocity_y",
+                0.1,
+                v.map(|v| Quantity::VelocityY(v[1])),
+            );
+            one(
+                "torso_heading",
+                0.3,
+                float(call, "target_torso_heading").map(Quantity::Heading),
+            );
+            one(
+                "turning_speed",
+                0.1,
+                float(call, "target_turning_speed").map(Quantity::TurningSpeed),
+            );
+        }
+        "set_feet_pos_parameters" => {
+            let k = foot(call)?;
+            let f = FEET[k];
+            let mut one = |name: String, weight: f64, q: Option<Quantity>| match q {
+                Some(q) => terms.set(&name, weight, q),
+                None => terms.remove(&name),
+            };
+            one(
+                format!("{f}_lift"),
+                2.0,
+                float(call, "lift_height").map(|h| Quantity::FootZ(k, h)),
+            );
+            one(
+                format!("{f}_extend"),
+                1.0,
+                float(call, "extend_forward").map(|x| Quantity::FootX(k, x)),
+            );
+            one(
+                format!("{f}_inward"),
+                1.0,
+                float(call, "move_inward").map(|y| Quantity::FootY(k, y)),
+            );
+        }
+        "set_feet_stepping_parameters" => {
+            let k = foot(call)?;
+            let f = FEET[k];
+            let on = call
+                .args
+                .iter()
+                .any(|(n, v)| n == "should_activate" && *v == ArgValue::Bool(true));
+            if on {
+                let s = Stepping {
+                    frequency: float(call, "stepping_frequency").unwrap_or(0.0),
+                    air_ratio: float(call, "air_ratio").unwrap_or(0.5),
+                    phase: float(call, "phase_offset").unwrap_or(0.0),
+                    up_down: float(call, "swing_up_down").unwrap_or(0.0),
+                    forward_back: float(call, "swing_forward_back").unwrap_or(0.0),
+                };
+                terms.set(&format!("{f}_stepping_z"), 2.0, Quantity::StepZ(k, s));
+                terms.set(&format!("{f}_stepping_x"), 1.0, Quantity::StepX(k, s));
+            } else {
+                terms.remove(&format!("{f}_stepping_z"));
+                terms.remove(&format!("{f}_stepping_x"));
+            }
+        }
+        other => {
+            return Err(MpcError::BadCall {
+                function: other.into(),
+                message: "not a quadruped reward setter".into(),
+            })
+        }
+    }
+    Ok(())
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
+fn sq(x: f64) -> f64 {
+    x * x
+}
+
+/// Lengths enter the residuals in decimetres, so that a 10 cm error weighs
+/// as much as a 1 rad or 1 m/s error and L2R's default weights (which it
+/// chose to give terms similar magnitudes) keep that balance here.
+fn dm(metres: f64) -> f64 {
+    10.0 * metres
+}
+
+/// The closure computing one quantity's squared residual.
+fn residual(ids: Ids, q: Quantity) -> Residual {
+    let t = ids.torso;
+    let foot_body = move |d: &Data, k: usize| {
+        let r = torso_frame(d, t);
+        let p = d.xpos()[t];
+        let f = d.site_xpos()[ids.feet[k]];
+        to_body(&r, [f[0] - p[0], f[1] - p[1], f[2] - p[2]])
+    };
+    match q {
+        Quantity::Height(h) => Box::new(move |d| sq(dm(d.xpos()[t][2] - h))),
+        Quantity::Pitch(a) => Box::new(move |d| sq(wrap(euler(&torso_frame(d, t)).1 - a))),
+        Quantity::Roll(a) => Box::new(move |d| sq(wrap(euler(&torso_frame(d, t)).2 - a))),
+        Quantity::Location(xy) => Box::new(move |d| {
+            let p = d.xpos()[t];
+            sq(dm(p[0] - xy[0])) + sq(dm(p[1] - xy[1]))
+        }),
+        Quantity::VelocityX(v) => Box::new(move |d| {
+            let q = d.qvel();
+            sq(to_body(&torso_frame(d, t), [q[0], q[1], q[2]])[0] - v)
+        }),
+        Quantity::VelocityY(v) => Box::new(move |d| {
+            let q = d.qvel();
+            sq(to_body(&torso_frame(d, t), [q[0], q[1], q[2]])[1] - v)
+        }),
+        Quantity::Heading(a) => Box::new(move |d| sq(wrap(euler(&torso_frame(d, t)).0 - a))),
+        Quantity::TurningSpeed(w) => Box::new(move |d| sq(yaw_rate(d, &torso_frame(d, t)) - w)),
+        Quantity::FootZ(k, h) => {
+            Box::new(move |d| sq(dm(d.site_xpos()[ids.feet[k]][2] - FOOT_RADIUS - h)))
+        }
+        Quantity::FootX(k, x) => {
+            Box::new(move |d| sq(dm(foot_body(d, k)[0] - (NOMINAL[k][0] + x))))
+        }
+        Quantity::FootY(k, y) => {
+            // inward: towards the body's centre line
+            let side = NOMINAL[k][1].signum();
+            Box::new(move |d| sq(dm(foot_body(d, k)[1] - side * (NOMINAL[k][1].abs() - y))))
+        }
+        Quantity::StepZ(k, s) => Box::new(move |d| {
+            sq(dm(d.site_xpos()[ids.feet[k]][2]
+                - FOOT_RADIUS
+                - s.height(d.time())))
+        }),
+        Quantity::StepX(k, s) => Box::new(move |d| {
+            sq(dm(
+                foot_body(d, k)[0] - (NOMINAL[k][0] + s.forward(d.time()))
+            ))
+        }),
+        Quantity::Balance => Box::new(move |d| {
+            // the torso over the middle of its feet
+            let p = d.xpos()[t];
+            let (mut cx, mut cy) = (0.0, 0.0);
+            for &f in &ids.feet {
+                cx += d.site_xpos()[f][0] / 4.0;
+                cy += d.site_xpos()[f][1] / 4.0;
+            }
+            sq(dm(p[0] - cx)) + sq(dm(p[1] - cy))
+        }),
+        Quantity::Posture => Box::new(move |d| {
+            d.qpos()[7..19]
+                .iter()
+                .zip(STAND.iter())
+                .map(|(q, s)| sq(q - s))
+                .sum()
+        }),
+        Quantity::Effort => Box::new(move |d| d.actuator_force().iter().map(|f| f * f).sum()),
+    }
+}
+
+/// The reward of one plan.
+pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
+    let ids = Ids::of(model)?;
+    let mut terms = Terms::defaults();
+    for call in &plan.terms {
+        apply(&mut terms, call)?;
+    }
+    Ok(Reward::new(
+        terms
+            .0
+            .into_iter()
+            .map(|(name, weight, q)| Term {
+                name,
+                weight,
+                residual: residual(ids, q),
+            })
+            .collect(),
+    ))
+}
