@@ -100,6 +100,37 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
     },
+    /// Run reward programs on a MuJoCo robot with model-predictive control.
+    ///
+    /// The programs' plans run one after another on the same simulation.
+    /// Prints the key metrics and, with `--task`, the task's success check;
+    /// writes the trajectory (CSV) and plots (PNG) into `--out`.
+    Mpc {
+        /// quadruped or manipulator.
+        #[arg(long, required_unless_present = "list_tasks")]
+        robot: Option<String>,
+        /// Reward programs (or raw LLM answers), applied in order.
+        #[arg(long, num_args = 1.., required_unless_present = "list_tasks")]
+        reward: Vec<PathBuf>,
+        /// Simulated seconds (default: the plans' total duration).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Seed of the start state and the planner's noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Check the trajectory against this task's success criterion.
+        #[arg(long)]
+        task: Option<String>,
+        /// Planner settings (TOML; any subset of the fields).
+        #[arg(long, value_name = "FILE")]
+        planner: Option<PathBuf>,
+        /// Directory for trajectory.csv and plot.png.
+        #[arg(long, default_value = "runs/mpc")]
+        out: PathBuf,
+        /// List the tasks and exit.
+        #[arg(long)]
+        list_tasks: bool,
+    },
     /// Print the grammar of a schema's programs for constrained decoding.
     Grammar {
         /// A bundled schema name or a schema TOML file.

@@ -2,8 +2,8 @@
 //! runs every bundled example program on sample inputs, then replays the
 //! LLM pipelines (RLingua's controller prompt, L2R's two stages) from the
 //! bundled transcripts, repair loop included, and runs the Panda
-//! controllers for a few episodes on their rapier tasks. The MPC work
-//! extends it to planned motions.
+//! controllers for a few episodes on their rapier tasks, and two reward
+//! programs under model-predictive control on the MuJoCo robots.
 
 use std::process::ExitCode;
 
@@ -176,12 +176,13 @@ pub fn run() -> Result<ExitCode> {
         }
     }
     failures += panda_episodes()?;
+    failures += planned_motions()?;
     failures += llm_pipelines()?;
     if failures > 0 {
         bail!("{failures} example(s) failed");
     }
     println!(
-        "\nall {} examples, the Panda episodes and the LLM pipelines ran; see `lingo run --help`, `lingo check --help` and `lingo generate --help`",
+        "\nall {} examples, the Panda episodes, the planned motions and the LLM pipelines ran; see `lingo run --help`, `lingo mpc --help`, `lingo check --help` and `lingo generate --help`",
         CONTROLLERS.len() + REWARDS.len()
     );
     Ok(ExitCode::SUCCESS)
@@ -285,6 +286,53 @@ fn panda_episodes() -> Result<usize> {
             Task::env_name(task),
             steps as f64 / EPISODES as f64
         );
+    }
+    Ok(failures)
+}
+
+/// Two reward programs on the MuJoCo robots, planned by predictive
+/// sampling, each checked against its task.
+fn planned_motions() -> Result<usize> {
+    use lingo::mpc::{run::run_programs, tasks, RobotKind};
+    const RUNS: &[(RobotKind, &str, &str)] = &[
+        (
+            RobotKind::Quadruped,
+            "face-sunset",
+            include_str!("../../examples/rewards/quadruped_face_sunset.rhai"),
+        ),
+        (
+            RobotKind::Manipulator,
+            "touch-apple",
+            include_str!("../../examples/rewards/manipulator_touch_apple.rhai"),
+        ),
+    ];
+    println!(
+        "\nReward programs under model-predictive control (MuJoCo 3.17.0, predictive sampling):"
+    );
+    let mut failures = 0;
+    for &(kind, task, src) in RUNS {
+        let robot = kind.robot();
+        let task = tasks::task(task).expect("a bundled task");
+        let plans = RewardProgram::compile(src, &robot.schema())?.run()?.plans;
+        let (traj, stats) = run_programs(
+            robot.as_ref(),
+            &plans,
+            Some(2.0),
+            &robot.planner_settings(),
+            0,
+            |_| {},
+        )?;
+        let v = task.check(&traj);
+        println!(
+            "  {} on the {}: {} ({:.1} s simulated, real-time factor {:.2}) -> {}",
+            task.example,
+            robot.name(),
+            v.measured,
+            stats.simulated,
+            stats.real_time_factor(),
+            if v.success { "success" } else { "FAILED" }
+        );
+        failures += usize::from(!v.success);
     }
     Ok(failures)
 }

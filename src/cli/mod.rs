@@ -7,6 +7,7 @@ mod check;
 mod demo;
 mod generate;
 mod grammar;
+mod mpc;
 mod plot;
 mod run;
 mod schema;
@@ -56,6 +57,29 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             trace.as_deref(),
             plot.as_deref(),
         ),
+        Command::Mpc {
+            robot,
+            reward,
+            seconds,
+            seed,
+            task,
+            planner,
+            out,
+            list_tasks,
+        } => {
+            if list_tasks {
+                return mpc::list_tasks();
+            }
+            mpc::run(&mpc::Args {
+                robot: robot.as_deref().unwrap_or_default(),
+                rewards: &reward,
+                seconds,
+                seed,
+                task: task.as_deref(),
+                planner: planner.as_deref(),
+                out: &out,
+            })
+        }
         Command::Grammar {
             schema,
             format,

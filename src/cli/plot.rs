@@ -99,3 +99,77 @@ pub fn draw(path: &Path, title: &str, episodes: &[EpisodePaths]) -> Result<bool>
         .map_err(|e| anyhow!("writing {}: {e}", path.display()))?;
     Ok(labelled)
 }
+
+/// One panel of a time-series plot: a title and named series of
+/// (time, value) points.
+pub struct Panel {
+    pub title: String,
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// Draw panels stacked vertically, sharing the time axis (`lingo mpc`).
+pub fn draw_time_series(path: &Path, title: &str, panels: &[Panel]) -> Result<bool> {
+    let labelled = font();
+    let height = 40 + 260 * panels.len().max(1) as u32;
+    let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+    let root = if labelled {
+        root.titled(title, ("sans-serif", 22))
+            .map_err(|e| anyhow!("{e}"))?
+    } else {
+        root
+    };
+    let areas = root.split_evenly((panels.len().max(1), 1));
+    for (panel, area) in panels.iter().zip(areas.iter()) {
+        let points = panel.series.iter().flat_map(|(_, p)| p.iter());
+        let (mut t1, mut lo, mut hi) = (1e-3f64, f64::INFINITY, f64::NEG_INFINITY);
+        for &(t, v) in points {
+            if v.is_finite() {
+                t1 = t1.max(t);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 1.0);
+        }
+        let pad = ((hi - lo) * 0.1).max(1e-3);
+        let mut b = ChartBuilder::on(area);
+        b.margin(12).x_label_area_size(30).y_label_area_size(55);
+        if labelled {
+            b.caption(&panel.title, ("sans-serif", 17));
+        }
+        let mut chart = b
+            .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
+            .map_err(|e| anyhow!("{e}"))?;
+        if labelled {
+            chart
+                .configure_mesh()
+                .x_desc("time (s)")
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        for (i, (name, pts)) in panel.series.iter().enumerate() {
+            let colour = Palette99::pick(i);
+            let s = chart
+                .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
+                .map_err(|e| anyhow!("{e}"))?;
+            if labelled {
+                s.label(name.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+                });
+            }
+        }
+        if labelled {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+    }
+    root.present()
+        .map_err(|e| anyhow!("writing {}: {e}", path.display()))?;
+    Ok(labelled)
+}
