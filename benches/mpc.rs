@@ -1,0 +1,111 @@
+//! MuJoCo and MPC throughput, in one run: raw `mj_step` rate of each model
+//! (one thread), the share of rollout time spent in the reward closure,
+//! and the planner with its default settings — physics steps/s across its
+//! workers, planning iterations/s and real-time factor.
+//!
+//! `cargo bench --bench mpc [-- SECONDS]`; `bench/mujoco_rollout.py` runs
+//! the same models through the `mujoco` Python package's rollout module
+//! for the ratio.
+
+use std::time::{Duration, Instant};
+
+use mujoco_rs::prelude::MjData;
+
+use lingo::mpc::run::run_programs;
+use lingo::mpc::sampling::PredictiveSampling;
+use lingo::mpc::{Planner, RobotKind};
+use lingo::runtime::RewardProgram;
+
+const PROGRAMS: [(RobotKind, &str); 2] = [
+    (
+        RobotKind::Quadruped,
+        "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], PI, ()); execute_plan(2);",
+    ),
+    (
+        RobotKind::Manipulator,
+        r#"reset_reward(); set_l2_distance_reward("palm", "apple"); execute_plan(2);"#,
+    ),
+];
+
+fn main() {
+    let seconds: f64 = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(2.0);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    println!("MuJoCo 3.17.0, {cores} core(s), {seconds} s of MPC per robot");
+    println!(
+        "{:12} {:>14} {:>14} {:>16} {:>12} {:>10} {:>8}",
+        "robot", "mj_step/s (1t)", "reward share", "planner steps/s", "iter/s", "RTF", "ratio"
+    );
+    for (kind, source) in PROGRAMS {
+        let robot = kind.robot();
+        let model = robot.load().expect("bundled model");
+        let plans = RewardProgram::compile(source, &robot.schema())
+            .expect("checks")
+            .run()
+            .expect("runs")
+            .plans;
+        let reward = robot.reward(&model, &plans[0]).expect("builds");
+
+        // Raw stepping and the reward closure, timed apart, from the start
+        // state holding the start controls.
+        let mut data = MjData::new(&model);
+        robot.reset(&model, &mut data, 0);
+        let u = robot.initial_controls(&model);
+        data.ctrl_mut().copy_from_slice(&u);
+        let (mut stepping, mut rewarding) = (Duration::ZERO, Duration::ZERO);
+        let steps = 20_000;
+        let mut sink = 0.0;
+        for _ in 0..steps {
+            let t = Instant::now();
+            data.step();
+            let m = Instant::now();
+            sink += reward.eval(&data);
+            rewarding += m.elapsed();
+            stepping += m - t;
+        }
+        std::hint::black_box(sink);
+        let raw = steps as f64 / stepping.as_secs_f64();
+        let share = rewarding.as_secs_f64() / (rewarding + stepping).as_secs_f64();
+
+        // The planner's physics throughput on the rollout module's workload
+        // (bench/mujoco_rollout.py): iterations from the start state.
+        let settings = robot.planner_settings();
+        let mut start = MjData::new(&model);
+        robot.reset(&model, &mut start, 0);
+        // A fresh planner per iteration, so every batch is noise around the
+        // start controls, as in the script.
+        let mut rollout_steps = 0;
+        let mut elapsed = Duration::ZERO;
+        for k in 0..21u64 {
+            let mut planner =
+                PredictiveSampling::new(&model, settings.clone(), &u, k).expect("valid settings");
+            let t = Instant::now();
+            planner.iterate(&start, &reward).expect("finite");
+            if k > 0 {
+                // the first is a warm-up
+                elapsed += t.elapsed();
+                rollout_steps += planner.rollout_steps;
+            }
+        }
+        let planner = rollout_steps as f64 / elapsed.as_secs_f64();
+
+        // The whole receding-horizon loop.
+        let (_, stats) = run_programs(robot.as_ref(), &plans, Some(seconds), &settings, 0, |_| {})
+            .expect("runs");
+        let wall = stats.wall.as_secs_f64();
+        println!(
+            "{:12} {:>14.0} {:>13.1}% {:>16.0} {:>12.1} {:>10.2} {:>7.2}x",
+            robot.name(),
+            raw,
+            100.0 * share,
+            planner,
+            stats.iterations as f64 / wall,
+            stats.real_time_factor(),
+            planner / raw,
+        );
+    }
+    println!("(planner steps/s: 20 first iterations from the start state on all workers, the rollout module's workload;");
+    println!(" ratio: that over raw one-thread mj_step/s; iter/s and RTF: the full receding-horizon loop)");
+}

@@ -1,0 +1,201 @@
+//! Model-predictive control on the MuJoCo robots: reward programs become
+//! named terms, the planner is deterministic per seed, and short versions
+//! of two tasks per robot meet their success checks.
+
+use lingo::mpc::run::run_programs;
+use lingo::mpc::{tasks, MpcError, PlannerSettings, RobotKind};
+use lingo::runtime::{Plan, RewardProgram};
+
+fn plans(robot: RobotKind, source: &str) -> Vec<Plan> {
+    let schema = robot.robot().schema();
+    RewardProgram::compile(source, &schema)
+        .unwrap()
+        .run()
+        .unwrap()
+        .plans
+}
+
+/// Fewer rollouts than the defaults, so the suite stays quick.
+fn quick(robot: RobotKind) -> PlannerSettings {
+    robot
+        .robot()
+        .planner_settings()
+        .with_toml("samples = 12")
+        .unwrap()
+}
+
+#[test]
+fn a_plan_becomes_named_terms_on_top_of_the_defaults() {
+    let q = RobotKind::Quadruped.robot();
+    let model = q.load().unwrap();
+    let p = plans(
+        RobotKind::Quadruped,
+        r#"reset_reward();
+        set_torso_targets(0.3, (), 0.0, (), [0.5, 0.0], PI, ());
+        set_feet_pos_parameters("front_right", 0.1, (), ());
+        execute_plan(1);
+        reset_reward();
+        execute_plan(1);"#,
+    );
+    let names = |k: usize| -> Vec<String> {
+        q.reward(&model, &p[k])
+            .unwrap()
+            .terms()
+            .iter()
+            .map(|t| t.name.clone())
+            .collect()
+    };
+    let first = names(0);
+    for n in [
+        "torso_height",
+        "torso_roll",
+        "torso_velocity_x",
+        "torso_heading",
+        "front_right_lift",
+        "balance",
+    ] {
+        assert!(first.contains(&n.to_string()), "{n} missing from {first:?}");
+    }
+    // `()` disables: no pitch term, and the heading replaces the turning speed
+    assert!(!first.contains(&"torso_pitch".to_string()));
+    assert!(!first.contains(&"turning_speed".to_string()));
+    // after reset_reward only the defaults are left
+    let second = names(1);
+    assert!(
+        second.contains(&"torso_pitch".to_string())
+            && second.contains(&"turning_speed".to_string())
+    );
+    assert!(!second
+        .iter()
+        .any(|n| n.contains("front_right") || n == "torso_heading"));
+}
+
+#[test]
+fn manipulator_terms_and_a_bad_name() {
+    let m = RobotKind::Manipulator.robot();
+    let model = m.load().unwrap();
+    let p = plans(
+        RobotKind::Manipulator,
+        r#"reset_reward();
+        set_l2_distance_reward("palm", "drawer_handle");
+        set_joint_fraction_reward("drawer", 1.0);
+        execute_plan(2);"#,
+    );
+    let r = m.reward(&model, &p[0]).unwrap();
+    let names: Vec<&str> = r.terms().iter().map(|t| t.name.as_str()).collect();
+    for n in [
+        "distance_palm_drawer_handle",
+        "fraction_drawer",
+        "ee_speed",
+        "joint_speed",
+        "object_speed",
+        "hand_open_close",
+    ] {
+        assert!(names.contains(&n), "{n} missing from {names:?}");
+    }
+    // a call the schema allows but this robot does not know is an error, not a panic
+    let q = RobotKind::Quadruped.robot();
+    let qmodel = q.load().unwrap();
+    let err = q.reward(&qmodel, &p[0]).unwrap_err();
+    assert!(matches!(err, MpcError::BadCall { .. }), "{err}");
+}
+
+#[test]
+fn planner_settings_reject_nonsense() {
+    let s = PlannerSettings::quadruped();
+    assert!(s.with_toml("samples = 0").is_err());
+    assert!(s.with_toml("horizon = -1.0").is_err());
+    assert!(
+        s.with_toml("sample = 3").is_err(),
+        "unknown fields are rejected"
+    );
+    assert!(s.with_toml("samples = [").is_err());
+    assert_eq!(s.with_toml("").unwrap(), s);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_trajectory() {
+    let p = plans(RobotKind::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
+    let robot = RobotKind::Quadruped.robot();
+    let run = |threads: usize| {
+        let s = quick(RobotKind::Quadruped)
+            .with_toml(&format!("threads = {threads}"))
+            .unwrap();
+        run_programs(robot.as_ref(), &p, None, &s, 7, |_| {})
+            .unwrap()
+            .0
+            .to_csv()
+    };
+    let one = run(1);
+    assert_eq!(one, run(1));
+    assert_eq!(one, run(2), "the thread count does not change the result");
+}
+
+fn solves(robot: RobotKind, task: &str, source: &str) {
+    let t = tasks::task(task).unwrap();
+    let r = robot.robot();
+    let (traj, stats) = run_programs(
+        r.as_ref(),
+        &plans(robot, source),
+        None,
+        &quick(robot),
+        1,
+        |_| {},
+    )
+    .unwrap();
+    let v = t.check(&traj);
+    eprintln!(
+        "{task}: {} ({:.1} s simulated, real-time factor {:.2})",
+        v.measured,
+        stats.simulated,
+        stats.real_time_factor()
+    );
+    assert!(v.success, "{task}: {}", v.measured);
+}
+
+#[test]
+fn quadruped_faces_west_and_spins() {
+    solves(
+        RobotKind::Quadruped,
+        "face-sunset",
+        "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], PI, ()); execute_plan(2.5);",
+    );
+    solves(
+        RobotKind::Quadruped,
+        "spin-fast",
+        "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 4.0); execute_plan(2);",
+    );
+}
+
+#[test]
+fn manipulator_touches_the_apple_and_turns_the_faucet() {
+    solves(
+        RobotKind::Manipulator,
+        "touch-apple",
+        r#"reset_reward(); set_l2_distance_reward("palm", "apple"); execute_plan(2);"#,
+    );
+    solves(
+        RobotKind::Manipulator,
+        "turn-on-faucet",
+        r#"reset_reward(); set_l2_distance_reward("palm", "faucet_handle"); execute_plan(1.5);
+        set_l2_distance_reward("palm", "faucet_handle"); set_joint_fraction_reward("faucet", 1.0); execute_plan(2);"#,
+    );
+}
+
+#[test]
+fn every_task_has_a_checked_example_program() {
+    assert_eq!(tasks::all().count(), 17);
+    for t in tasks::all() {
+        let path = format!(
+            "{}/examples/rewards/{}",
+            env!("CARGO_MANIFEST_DIR"),
+            t.example
+        );
+        let src = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let spec = RewardProgram::compile(&src, &t.robot.robot().schema())
+            .unwrap_or_else(|e| panic!("{path}: {e}"))
+            .run()
+            .unwrap();
+        assert!(!spec.plans.is_empty(), "{path} plans nothing");
+    }
+}
