@@ -1,6 +1,6 @@
 //! The L2R dexterous manipulator (arm and hand) and its reward API: the
 //! schema, the MJCF scene (`manipulator.xml`) and the reward terms its
-//! programs set ([`reward`]).
+//! programs set (`reward.rs`).
 
 mod reward;
 mod robot;

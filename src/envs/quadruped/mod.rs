@@ -1,6 +1,6 @@
 //! The L2R quadruped and its reward API: the schema, the MJCF model
 //! (`quadruped.xml`), and the reward terms its programs set
-//! ([`reward`]).
+//! (`reward.rs`).
 
 mod reward;
 mod robot;
