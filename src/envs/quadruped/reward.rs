@@ -297,14 +297,19 @@ fn residual(ids: Ids, q: Quantity) -> Residual {
             ))
         }),
         Quantity::Balance => Box::new(move |d| {
-            // the torso over the middle of its feet
+            // the torso over the middle of the feet it stands on: each foot
+            // counts by how close it is to the ground, so a lifted paw
+            // leaves the support
             let p = d.xpos()[t];
-            let (mut cx, mut cy) = (0.0, 0.0);
+            let (mut cx, mut cy, mut w) = (0.0, 0.0, 1e-9);
             for &f in &ids.feet {
-                cx += d.site_xpos()[f][0] / 4.0;
-                cy += d.site_xpos()[f][1] / 4.0;
+                let s = d.site_xpos()[f];
+                let k = (-(s[2] - FOOT_RADIUS).max(0.0) / 0.02).exp();
+                cx += k * s[0];
+                cy += k * s[1];
+                w += k;
             }
-            sq(dm(p[0] - cx)) + sq(dm(p[1] - cy))
+            sq(dm(p[0] - cx / w)) + sq(dm(p[1] - cy / w))
         }),
         Quantity::Posture => Box::new(move |d| {
             d.qpos()[7..19]
