@@ -21,6 +21,55 @@ pub struct TermCall {
     pub args: Vec<(String, ArgValue)>,
 }
 
+impl TermCall {
+    fn arg(&self, param: &str) -> Option<&ArgValue> {
+        self.args.iter().find(|(n, _)| n == param).map(|(_, v)| v)
+    }
+
+    /// A number argument (an integer counts); `None` when unset or absent.
+    ///
+    /// ```
+    /// use lingo::runtime::{RewardProgram, TermCall};
+    /// let schema = lingo::envs::schema("manipulator-reward").unwrap();
+    /// let spec = RewardProgram::compile(r#"set_obj_z_position_reward("apple", 1); execute_plan(1);"#, &schema)
+    ///     .unwrap().run().unwrap();
+    /// let call: &TermCall = &spec.plans[0].terms[0];
+    /// assert_eq!(call.float("z_height"), Some(1.0));
+    /// assert_eq!(call.name("name_obj"), Some("apple"));
+    /// ```
+    pub fn float(&self, param: &str) -> Option<f64> {
+        match self.arg(param)? {
+            ArgValue::Float(f) => Some(*f),
+            ArgValue::Int(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+
+    /// A vector argument; `None` when unset or absent.
+    pub fn vector(&self, param: &str) -> Option<&[f64]> {
+        match self.arg(param)? {
+            ArgValue::Vec(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    /// An entity-name argument.
+    pub fn name(&self, param: &str) -> Option<&str> {
+        match self.arg(param)? {
+            ArgValue::Name(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// A boolean argument.
+    pub fn flag(&self, param: &str) -> Option<bool> {
+        match self.arg(param)? {
+            ArgValue::Bool(b) => Some(*b),
+            _ => None,
+        }
+    }
+}
+
 /// One `execute_plan`: the setter calls in force (since the last
 /// `reset_reward`), applied on top of the defaults, and the duration.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -9,7 +9,6 @@ use mujoco_rs::prelude::{MjModel, MjtObjBase};
 
 use super::robot::{closure, Ids, ARM, TRAVEL};
 use super::JOINTS;
-use crate::lang::compile::ArgValue;
 use crate::mpc::reward::Residual;
 use crate::mpc::{Data, MpcError, Reward, Term};
 use crate::runtime::{Plan, TermCall};
@@ -19,31 +18,21 @@ fn dm(metres: f64) -> f64 {
     10.0 * metres
 }
 
+fn missing(call: &TermCall, param: &str) -> MpcError {
+    MpcError::BadCall {
+        function: call.function.clone(),
+        message: format!("no {param}"),
+    }
+}
+
 fn name(call: &TermCall, param: &str) -> Result<String, MpcError> {
-    call.args
-        .iter()
-        .find_map(|(n, v)| match (n.as_str() == param, v) {
-            (true, ArgValue::Name(s)) => Some(s.clone()),
-            _ => None,
-        })
-        .ok_or_else(|| MpcError::BadCall {
-            function: call.function.clone(),
-            message: format!("no {param}"),
-        })
+    call.name(param)
+        .map(String::from)
+        .ok_or_else(|| missing(call, param))
 }
 
 fn float(call: &TermCall, param: &str) -> Result<f64, MpcError> {
-    call.args
-        .iter()
-        .find_map(|(n, v)| match (n.as_str() == param, v) {
-            (true, ArgValue::Float(f)) => Some(*f),
-            (true, ArgValue::Int(i)) => Some(*i as f64),
-            _ => None,
-        })
-        .ok_or_else(|| MpcError::BadCall {
-            function: call.function.clone(),
-            message: format!("no {param}"),
-        })
+    call.float(param).ok_or_else(|| missing(call, param))
 }
 
 fn site(ids: &Ids, function: &str, obj: &str) -> Result<usize, MpcError> {

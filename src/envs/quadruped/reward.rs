@@ -9,7 +9,6 @@ use mujoco_rs::prelude::MjModel;
 
 use super::robot::{euler, to_body, torso_frame, yaw_rate, Ids, FOOT_RADIUS, STAND};
 use super::FEET;
-use crate::lang::compile::ArgValue;
 use crate::mpc::reward::Residual;
 use crate::mpc::{Data, MpcError, Reward, Term};
 use crate::runtime::{Plan, TermCall};
@@ -97,32 +96,18 @@ impl Terms {
 }
 
 fn float(call: &TermCall, name: &str) -> Option<f64> {
-    call.args
-        .iter()
-        .find(|(n, _)| n == name)
-        .and_then(|(_, v)| match v {
-            ArgValue::Float(f) => Some(*f),
-            ArgValue::Int(i) => Some(*i as f64),
-            _ => None,
-        })
+    call.float(name)
 }
 
 fn vec2(call: &TermCall, name: &str) -> Option<[f64; 2]> {
-    call.args
-        .iter()
-        .find(|(n, _)| n == name)
-        .and_then(|(_, v)| match v {
-            ArgValue::Vec(v) if v.len() == 2 => Some([v[0], v[1]]),
-            _ => None,
-        })
+    call.vector(name)
+        .filter(|v| v.len() == 2)
+        .map(|v| [v[0], v[1]])
 }
 
 fn foot(call: &TermCall) -> Result<usize, MpcError> {
-    let name = call.args.iter().find_map(|(n, v)| match (n.as_str(), v) {
-        ("foot_name", ArgValue::Name(s)) => Some(s.as_str()),
-        _ => None,
-    });
-    name.and_then(|n| FEET.iter().position(|f| *f == n))
+    call.name("foot_name")
+        .and_then(|n| FEET.iter().position(|f| *f == n))
         .ok_or_else(|| MpcError::BadCall {
             function: call.function.clone(),
             message: "no valid foot_name".into(),
@@ -204,10 +189,7 @@ fn apply(terms: &mut Terms, call: &TermCall) -> Result<(), MpcError> {
         "set_feet_stepping_parameters" => {
             let k = foot(call)?;
             let f = FEET[k];
-            let on = call
-                .args
-                .iter()
-                .any(|(n, v)| n == "should_activate" && *v == ArgValue::Bool(true));
+            let on = call.flag("should_activate") == Some(true);
             if on {
                 let s = Stepping {
                     frequency: float(call, "stepping_frequency").unwrap_or(0.0),
