@@ -124,3 +124,22 @@ pub fn read_text(path: &Path) -> Result<String> {
         )
     })
 }
+
+/// Read a program or raw answer and check it against `schema`; the
+/// extracted program, or the diagnostics on stderr and an error.
+pub fn checked_program(path: &Path, schema: &Schema) -> Result<String> {
+    let text = read_text(path)?;
+    let name = path.display().to_string();
+    let checked = lingo::runtime::check_answer(&text, schema);
+    if !checked.result.is_ok() {
+        lingo::lang::diagnostic::render_human(
+            &mut std::io::stderr(),
+            &name,
+            &text,
+            &checked.result.diagnostics,
+            false,
+        )?;
+        bail!("{name} does not check against {}", schema.name);
+    }
+    Ok(checked.program)
+}

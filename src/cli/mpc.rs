@@ -8,7 +8,7 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use lingo::mpc::{run::run_programs, tasks, RobotKind};
-use lingo::runtime::{check_answer, Plan, RewardProgram};
+use lingo::runtime::{Plan, RewardProgram};
 
 use super::plot::{draw_time_series, Panel};
 
@@ -53,20 +53,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     let schema = robot.schema();
     let mut plans: Vec<Plan> = Vec::new();
     for path in a.rewards {
-        let text = super::read_text(path)?;
         let name = path.display().to_string();
-        let checked = check_answer(&text, &schema);
-        if !checked.result.is_ok() {
-            lingo::lang::diagnostic::render_human(
-                &mut std::io::stderr(),
-                &name,
-                &text,
-                &checked.result.diagnostics,
-                false,
-            )?;
-            bail!("{name} does not check against {}", schema.name);
-        }
-        let spec = RewardProgram::compile(&checked.program, &schema)?.run()?;
+        let program = super::checked_program(path, &schema)?;
+        let spec = RewardProgram::compile(&program, &schema)?.run()?;
         if spec.plans.is_empty() {
             bail!("{name} never calls execute_plan, so there is nothing to run");
         }

@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use lingo::envs::panda::binding::run_episode;
 use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::Task;
-use lingo::runtime::{check_answer, Controller};
+use lingo::runtime::Controller;
 
 pub fn run(
     controller: &Path,
@@ -27,20 +27,9 @@ pub fn run(
         bail!("unknown env `{env}`; choose PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack");
     };
     let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
-    let text = super::read_text(controller)?;
     let name = controller.display().to_string();
-    let checked = check_answer(&text, &schema);
-    if !checked.result.is_ok() {
-        lingo::lang::diagnostic::render_human(
-            &mut std::io::stderr(),
-            &name,
-            &text,
-            &checked.result.diagnostics,
-            false,
-        )?;
-        bail!("{name} does not check against {}", schema.name);
-    }
-    let mut c = Controller::compile(&checked.program, &schema)?;
+    let program = super::checked_program(controller, &schema)?;
+    let mut c = Controller::compile(&program, &schema)?;
     let reward = if dense {
         RewardType::Dense
     } else {
