@@ -12,6 +12,8 @@
 //! - [`runtime`] — what a host embeds: compile against a schema, bind
 //!   inputs, call each step; the reference interpreter.
 //! - [`envs`] — robots and their schemas.
+//! - [`rl`] — TD3 and RLingua: reinforcement learning guided by a
+//!   compiled lingo controller, on the Panda tasks.
 //! - [`llm`] — prompts, a Chat Completions client, recorded transcripts
 //!   and the repair loop that feeds diagnostics back to the model.
 //!
@@ -35,4 +37,6 @@ pub mod envs;
 pub mod lang;
 pub mod llm;
 pub mod mpc;
+pub mod rl;
+mod rng;
 pub mod runtime;

@@ -6,11 +6,12 @@
 use mujoco_rs::prelude::{MjData, MjModel};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::spline::Spline;
 use super::{Data, MpcError, Planner, PlannerSettings, Reward};
+use crate::rng::gaussian;
 
 /// `mjSTATE_INTEGRATION`: everything `mj_step` reads.
 const STATE: u32 = 16383;
@@ -86,14 +87,6 @@ impl<'m> PredictiveSampling<'m> {
             }
         }
     }
-}
-
-/// A standard normal sample (Box–Muller; rand's distributions crate would
-/// be a dependency for two lines).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(1e-300);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 /// Roll `plan` out from `state` in `data` for `steps` steps; the summed

@@ -1,0 +1,212 @@
+//! What a training run is: the algorithm, its switches and its schedule.
+
+use serde::{Deserialize, Serialize};
+
+use super::td3::Td3Config;
+
+/// The learning algorithm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Algo {
+    /// TD3 alone.
+    Td3,
+    /// RLingua exactly as the paper: the controller acts per step with a
+    /// decaying probability, two buffers, critics on R_RL, actor loss −Q
+    /// plus λ_IM times the squared error to the controller's actions.
+    Rlingua,
+    /// RLingua with this project's changes, each switchable
+    /// ([`RlinguaConfig`]).
+    RlinguaPlus,
+}
+
+impl Algo {
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Td3 => "td3",
+            Algo::Rlingua => "rlingua",
+            Algo::RlinguaPlus => "rlingua-plus",
+        }
+    }
+
+    /// Whether the algorithm uses a controller.
+    pub fn guided(self) -> bool {
+        self != Algo::Td3
+    }
+}
+
+/// When the behaviour policy picks between controller and actor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mixing {
+    /// Every step (the paper).
+    Step,
+    /// Once per episode, so the controller's demonstrations are whole.
+    Episode,
+    /// Every this many steps.
+    Segment(usize),
+}
+
+/// RLingua's parameters and this project's extensions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RlinguaConfig {
+    /// Initial probability of taking the controller's action.
+    pub p_llm: f64,
+    /// `p_llm` is multiplied by this after every environment step.
+    pub anneal: f64,
+    /// λ_IM, the weight of the imitation term.
+    pub imitation: f32,
+    /// When the controller is chosen.
+    pub mixing: Mixing,
+    /// Train the critics on R_LLM as well as R_RL (sampled in proportion
+    /// to their sizes).
+    pub llm_for_critics: bool,
+    /// Divide the −Q term by the batch's mean |Q| (TD3+BC's normalisation).
+    pub normalize_q: bool,
+    /// Behaviour-cloning warm start: controller episodes rolled out before
+    /// learning (counted as environment steps), 0 for none.
+    pub warm_start_episodes: usize,
+    /// Actor updates on those rollouts.
+    pub warm_start_updates: usize,
+}
+
+impl RlinguaConfig {
+    /// The paper's panda_gym values.
+    pub fn paper() -> Self {
+        RlinguaConfig {
+            p_llm: 0.25,
+            anneal: 0.99995,
+            imitation: 1.0,
+            mixing: Mixing::Step,
+            llm_for_critics: false,
+            normalize_q: false,
+            warm_start_episodes: 0,
+            warm_start_updates: 0,
+        }
+    }
+
+    /// RLingua-plus with every extension on.
+    pub fn plus() -> Self {
+        RlinguaConfig {
+            mixing: Mixing::Episode,
+            llm_for_critics: true,
+            normalize_q: true,
+            warm_start_episodes: 20,
+            warm_start_updates: 2000,
+            ..Self::paper()
+        }
+    }
+}
+
+/// A whole training run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainConfig {
+    /// The algorithm.
+    pub algo: Algo,
+    /// TD3's hyperparameters.
+    pub td3: Td3Config,
+    /// RLingua's (ignored by TD3).
+    pub rlingua: RlinguaConfig,
+    /// Environment steps to train for.
+    pub steps: u64,
+    /// Seed of everything random in the run.
+    pub seed: u64,
+    /// Steps of uniformly random actions before learning starts.
+    pub learning_starts: u64,
+    /// Standard deviation of the Gaussian exploration noise.
+    pub exploration_noise: f32,
+    /// Replay buffer capacity (each buffer).
+    pub buffer_size: usize,
+    /// Hindsight relabelling, "future" strategy.
+    pub her: bool,
+    /// Relabelled goals per real one (4: 80% of a batch relabelled).
+    pub her_goals: usize,
+    /// Normalise network inputs with running statistics.
+    pub normalize_obs: bool,
+    /// Evaluate every this many steps (and at the start).
+    pub eval_every: u64,
+    /// Deterministic episodes per evaluation.
+    pub eval_episodes: usize,
+    /// Checkpoint every this many steps (and at the end); 0 for only at
+    /// the end.
+    pub checkpoint_every: u64,
+}
+
+impl TrainConfig {
+    /// Defaults for `algo`: stable-baselines3's TD3 values; the paper's
+    /// panda_gym values for RLingua (γ 0.975, p_LLM 0.25, λ 0.99995,
+    /// λ_IM 1); RLingua-plus adds HER and the extensions.
+    pub fn for_algo(algo: Algo) -> Self {
+        let mut cfg = TrainConfig {
+            algo,
+            td3: Td3Config::default(),
+            rlingua: RlinguaConfig::paper(),
+            steps: 100_000,
+            seed: 0,
+            learning_starts: 100,
+            exploration_noise: 0.1,
+            buffer_size: 1_000_000,
+            her: false,
+            her_goals: 4,
+            normalize_obs: false,
+            eval_every: 5_000,
+            eval_episodes: 50,
+            checkpoint_every: 10_000,
+        };
+        match algo {
+            Algo::Td3 => {}
+            Algo::Rlingua => cfg.td3.gamma = 0.975,
+            Algo::RlinguaPlus => {
+                cfg.td3.gamma = 0.975;
+                cfg.rlingua = RlinguaConfig::plus();
+                cfg.her = true;
+            }
+        }
+        cfg
+    }
+
+    /// Check the values make a run.
+    pub fn validate(&self) -> Result<(), String> {
+        let r = &self.rlingua;
+        let problems = [
+            (self.td3.batch_size == 0, "batch size must be positive"),
+            (
+                self.td3.hidden.contains(&0),
+                "hidden layers must have units",
+            ),
+            (
+                self.td3.policy_delay == 0,
+                "policy delay must be at least 1",
+            ),
+            (
+                !(0.0..=1.0).contains(&self.td3.gamma),
+                "gamma must be in [0, 1]",
+            ),
+            (
+                !(0.0..=1.0).contains(&self.td3.tau),
+                "tau must be in [0, 1]",
+            ),
+            (!(0.0..=1.0).contains(&r.p_llm), "p_llm must be in [0, 1]"),
+            (
+                !(0.0..=1.0).contains(&r.anneal),
+                "the anneal factor must be in [0, 1]",
+            ),
+            (
+                !r.imitation.is_finite() || r.imitation < 0.0,
+                "the imitation weight must be ≥ 0",
+            ),
+            (
+                matches!(r.mixing, Mixing::Segment(0)),
+                "segments must be at least one step",
+            ),
+            (self.eval_every == 0, "eval-every must be positive"),
+            (self.buffer_size == 0, "the buffer needs room"),
+            (
+                !self.exploration_noise.is_finite(),
+                "exploration noise must be finite",
+            ),
+        ];
+        match problems.iter().find(|(bad, _)| *bad) {
+            Some((_, why)) => Err((*why).to_string()),
+            None => Ok(()),
+        }
+    }
+}

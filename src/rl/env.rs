@@ -1,0 +1,77 @@
+//! What the learner needs of an env: a goal env (Gymnasium's
+//! `GoalEnv`, as panda_gym's tasks are), implemented by the Panda tasks
+//! and by [`PointEnv`](super::point::PointEnv).
+
+use super::replay::GoalReward;
+use crate::envs::panda::env::{EnvError, Observation, PandaEnv, Step};
+use crate::envs::panda::task::Task;
+
+/// A goal-conditioned episodic env with actions in [−1, 1].
+pub trait GoalEnv: GoalReward {
+    /// Action width.
+    fn action_dim(&self) -> usize;
+    /// Width of `observation` (without the goals).
+    fn observation_dim(&self) -> usize;
+    /// Width of the achieved and of the desired goal.
+    fn goal_dim(&self) -> usize;
+    /// Start a seeded episode.
+    fn reset(&mut self, seed: u64) -> Observation;
+    /// Apply one action.
+    fn step(&mut self, action: &[f64]) -> Result<Step, EnvError>;
+    /// A name for logs (`PandaPickAndPlace`).
+    fn name(&self) -> String;
+
+    /// Width of the network input.
+    fn input_dim(&self) -> usize {
+        self.observation_dim() + 2 * self.goal_dim()
+    }
+}
+
+/// The network input of an observation: `[achieved, desired, observation]`.
+pub fn input_of(obs: &Observation, out: &mut Vec<f32>) {
+    out.clear();
+    for v in obs
+        .achieved_goal
+        .iter()
+        .chain(&obs.desired_goal)
+        .chain(&obs.observation)
+    {
+        out.push(*v as f32);
+    }
+}
+
+impl GoalReward for PandaEnv {
+    fn reward(&self, achieved: &[f64], desired: &[f64]) -> f64 {
+        self.compute_reward(achieved, desired)
+    }
+
+    fn success(&self, achieved: &[f64], desired: &[f64]) -> bool {
+        Task::distance(achieved, desired) < self.task().threshold()
+    }
+}
+
+impl GoalEnv for PandaEnv {
+    fn action_dim(&self) -> usize {
+        PandaEnv::action_dim(self)
+    }
+
+    fn observation_dim(&self) -> usize {
+        PandaEnv::observation_dim(self)
+    }
+
+    fn goal_dim(&self) -> usize {
+        self.task().goal_dim()
+    }
+
+    fn reset(&mut self, seed: u64) -> Observation {
+        PandaEnv::reset(self, Some(seed)).0
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
+        PandaEnv::step(self, action)
+    }
+
+    fn name(&self) -> String {
+        self.task().env_name().to_string()
+    }
+}

@@ -1,0 +1,346 @@
+//! TD3 (Fujimoto et al. 2018): twin critics, target policy smoothing,
+//! delayed actor updates and Polyak-averaged targets, with the actor loss
+//! open to RLingua's imitation term.
+
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use super::adam::Adam;
+use super::nn::{Mlp, Output, Tape};
+use super::replay::Batch;
+use crate::rng::gaussian;
+
+/// TD3's hyperparameters; the defaults are stable-baselines3's.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Td3Config {
+    /// Hidden layer sizes of the actor and of each critic.
+    pub hidden: Vec<usize>,
+    /// Adam's learning rate for all networks.
+    pub learning_rate: f32,
+    /// Discount.
+    pub gamma: f32,
+    /// Polyak coefficient of the target networks.
+    pub tau: f32,
+    /// Critic updates per actor (and target) update.
+    pub policy_delay: u64,
+    /// Standard deviation of the target policy smoothing noise.
+    pub target_noise: f32,
+    /// Clip of the target policy smoothing noise.
+    pub noise_clip: f32,
+    /// Minibatch size.
+    pub batch_size: usize,
+}
+
+impl Default for Td3Config {
+    fn default() -> Self {
+        Td3Config {
+            hidden: vec![400, 300],
+            learning_rate: 1e-3,
+            gamma: 0.99,
+            tau: 0.005,
+            policy_delay: 2,
+            target_noise: 0.2,
+            noise_clip: 0.5,
+            batch_size: 256,
+        }
+    }
+}
+
+/// The actor's extra loss term: RLingua's pull toward the controller.
+#[derive(Clone, Copy, Debug)]
+pub struct Imitation<'a> {
+    /// Inputs (normalised as the critic batch is) and the controller's
+    /// actions.
+    pub batch: &'a Batch,
+    /// λ_IM.
+    pub weight: f32,
+}
+
+/// What one update measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpdateStats {
+    /// Sum of both critics' mean squared TD errors.
+    pub critic_loss: f32,
+    /// Mean Q1 on the batch.
+    pub mean_q: f32,
+    /// −Q term of the actor loss (when the actor was updated).
+    pub actor_loss: Option<f32>,
+    /// Mean squared distance to the controller's actions (when imitating).
+    pub imitation_loss: Option<f32>,
+}
+
+/// One critic, its target and its optimiser.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Critic {
+    net: Mlp,
+    target: Mlp,
+    opt: Adam,
+    #[serde(skip)]
+    work: Work,
+}
+
+/// Reusable buffers (not part of the state).
+#[derive(Clone, Debug, Default)]
+struct Work {
+    tape: Tape,
+    tape2: Tape,
+    grads: Vec<f32>,
+    dy: Vec<f32>,
+    dx: Vec<f32>,
+    x: Vec<f32>,
+    y: Vec<f32>,
+}
+
+/// A TD3 agent.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Td3 {
+    cfg: Td3Config,
+    obs_dim: usize,
+    act_dim: usize,
+    actor: Mlp,
+    actor_target: Mlp,
+    actor_opt: Adam,
+    critics: [Critic; 2],
+    updates: u64,
+    /// Whether the actor loss divides −Q by the batch's mean |Q| (as
+    /// TD3+BC does), so the imitation weight keeps its meaning whatever
+    /// the scale of the returns.
+    pub normalize_q: bool,
+    #[serde(skip)]
+    work: Work,
+}
+
+/// Rows of `a` (width `da`) and `b` (width `db`) side by side.
+fn concat_rows(a: &[f32], da: usize, b: &[f32], db: usize, out: &mut Vec<f32>) {
+    out.clear();
+    for (ra, rb) in a.chunks_exact(da).zip(b.chunks_exact(db)) {
+        out.extend_from_slice(ra);
+        out.extend_from_slice(rb);
+    }
+}
+
+impl Td3 {
+    /// Fresh networks for `obs_dim` inputs and `act_dim` actions in [−1, 1].
+    pub fn new(cfg: Td3Config, obs_dim: usize, act_dim: usize, rng: &mut impl Rng) -> Td3 {
+        let sizes = |i: usize, o: usize| {
+            let mut s = vec![i];
+            s.extend(&cfg.hidden);
+            s.push(o);
+            s
+        };
+        let actor = Mlp::new(&sizes(obs_dim, act_dim), Output::Tanh, rng);
+        let mut critic = || {
+            let net = Mlp::new(&sizes(obs_dim + act_dim, 1), Output::Linear, rng);
+            Critic {
+                target: net.clone(),
+                opt: Adam::new(net.params().len(), cfg.learning_rate),
+                net,
+                work: Work::default(),
+            }
+        };
+        let critics = [critic(), critic()];
+        Td3 {
+            actor_target: actor.clone(),
+            actor_opt: Adam::new(actor.params().len(), cfg.learning_rate),
+            actor,
+            critics,
+            cfg,
+            obs_dim,
+            act_dim,
+            updates: 0,
+            normalize_q: false,
+            work: Work::default(),
+        }
+    }
+
+    /// The hyperparameters.
+    pub fn config(&self) -> &Td3Config {
+        &self.cfg
+    }
+
+    /// Input width.
+    pub fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
+    /// Action width.
+    pub fn act_dim(&self) -> usize {
+        self.act_dim
+    }
+
+    /// Gradient updates done.
+    pub fn updates(&self) -> u64 {
+        self.updates
+    }
+
+    /// The actor network.
+    pub fn actor(&self) -> &Mlp {
+        &self.actor
+    }
+
+    /// The deterministic action for one (normalised) input.
+    pub fn act(&mut self, obs: &[f32], out: &mut [f32]) {
+        let y = self.actor.forward(obs, 1, &mut self.work.tape);
+        out.copy_from_slice(y);
+    }
+
+    /// Q1 of one input and action (for diagnostics).
+    pub fn q1(&mut self, obs: &[f32], act: &[f32]) -> f32 {
+        let w = &mut self.work;
+        concat_rows(obs, self.obs_dim, act, self.act_dim, &mut w.x);
+        self.critics[0].net.forward(&w.x, 1, &mut w.tape)[0]
+    }
+
+    /// One TD3 update on `batch` (inputs already normalised): both critics
+    /// toward the smoothed clipped double-Q target, and every
+    /// `policy_delay`-th call the actor (−Q1, plus the imitation term when
+    /// given) and all targets.
+    pub fn update(
+        &mut self,
+        batch: &Batch,
+        imitation: Option<Imitation>,
+        rng: &mut impl Rng,
+    ) -> UpdateStats {
+        self.updates += 1;
+        let n = batch.n;
+        let (od, ad) = (self.obs_dim, self.act_dim);
+        let cfg = &self.cfg;
+
+        // Target: r + γ(1 − done) min_i Q'_i(s', clip(π'(s') + ε)).
+        let w = &mut self.work;
+        let next_a = self.actor_target.forward(&batch.next_obs, n, &mut w.tape);
+        w.y.clear();
+        for &a in next_a {
+            let eps =
+                (gaussian(rng) as f32 * cfg.target_noise).clamp(-cfg.noise_clip, cfg.noise_clip);
+            w.y.push((a + eps).clamp(-1.0, 1.0));
+        }
+        concat_rows(&batch.next_obs, od, &w.y, ad, &mut w.x);
+        let next_x = &w.x;
+        let [c0, c1] = &mut self.critics;
+        let (q0, q1) = rayon::join(
+            || c0.target.forward(next_x, n, &mut c0.work.tape).to_vec(),
+            || c1.target.forward(next_x, n, &mut c1.work.tape).to_vec(),
+        );
+        let target: Vec<f32> = (0..n)
+            .map(|i| batch.rew[i] + cfg.gamma * (1.0 - batch.done[i]) * q0[i].min(q1[i]))
+            .collect();
+
+        // Critics, in parallel: they share nothing but the batch.
+        concat_rows(&batch.obs, od, &batch.act, ad, &mut w.x);
+        let x = &w.x;
+        let (l0, l1) = rayon::join(|| c0.train(x, n, &target), || c1.train(x, n, &target));
+        let mut stats = UpdateStats {
+            critic_loss: l0.0 + l1.0,
+            mean_q: l0.1,
+            ..UpdateStats::default()
+        };
+
+        if self.updates % cfg.policy_delay == 0 {
+            let (actor_loss, imitation_loss) = self.train_actor(batch, imitation);
+            stats.actor_loss = Some(actor_loss);
+            stats.imitation_loss = imitation_loss;
+            let tau = self.cfg.tau;
+            for c in &mut self.critics {
+                c.net.polyak_into(&mut c.target, tau);
+            }
+            self.actor.polyak_into(&mut self.actor_target, tau);
+        }
+        stats
+    }
+
+    fn train_actor(&mut self, batch: &Batch, imitation: Option<Imitation>) -> (f32, Option<f32>) {
+        let n = batch.n;
+        let (od, ad) = (self.obs_dim, self.act_dim);
+        let w = &mut self.work;
+        w.grads.clear();
+        w.grads.resize(self.actor.params().len(), 0.0);
+
+        // −Q1(s, π(s)), backpropagated through the critic into the actor.
+        let a = self.actor.forward(&batch.obs, n, &mut w.tape).to_vec();
+        let critic = &mut self.critics[0];
+        concat_rows(&batch.obs, od, &a, ad, &mut w.x);
+        let q = critic.net.forward(&w.x, n, &mut w.tape2);
+        let mean_q = q.iter().sum::<f32>() / n as f32;
+        let scale = if self.normalize_q {
+            let mean_abs = q.iter().map(|v| v.abs()).sum::<f32>() / n as f32;
+            1.0 / mean_abs.max(1e-6)
+        } else {
+            1.0
+        };
+        w.dy.clear();
+        w.dy.resize(n, -scale / n as f32);
+        critic
+            .net
+            .backward(&mut w.tape2, &w.dy, None, Some(&mut w.dx));
+        let da: Vec<f32> =
+            w.dx.chunks_exact(od + ad)
+                .flat_map(|r| r[od..].iter().copied())
+                .collect();
+        self.actor
+            .backward(&mut w.tape, &da, Some(&mut w.grads), None);
+        let actor_loss = -mean_q * scale;
+
+        // λ_IM · mean ‖π(s) − a_LLM‖² on the controller's transitions.
+        let imitation_loss = imitation
+            .filter(|im| im.batch.n > 0)
+            .map(|im| self.imitation_grads(im.batch, im.weight));
+        self.actor_opt
+            .step(self.actor.params_mut(), &self.work.grads);
+        (actor_loss, imitation_loss)
+    }
+
+    /// Add `weight ·` ∂(mean ‖π(s) − a‖²) to the actor gradient buffer;
+    /// returns the loss (unweighted).
+    fn imitation_grads(&mut self, batch: &Batch, weight: f32) -> f32 {
+        let n = batch.n;
+        let w = &mut self.work;
+        let pi = self.actor.forward(&batch.obs, n, &mut w.tape);
+        let mut loss = 0.0;
+        w.dy.clear();
+        for (p, a) in pi.iter().zip(&batch.act) {
+            let e = p - a;
+            loss += e * e;
+            w.dy.push(2.0 * weight * e / n as f32);
+        }
+        self.actor
+            .backward(&mut w.tape, &w.dy, Some(&mut w.grads), None);
+        loss / n as f32
+    }
+
+    /// Behaviour cloning: one actor step on mean ‖π(s) − a‖² alone; the
+    /// loss.
+    pub fn clone_step(&mut self, batch: &Batch) -> f32 {
+        self.work.grads.clear();
+        self.work.grads.resize(self.actor.params().len(), 0.0);
+        let loss = self.imitation_grads(batch, 1.0);
+        self.actor_opt
+            .step(self.actor.params_mut(), &self.work.grads);
+        self.actor_target = self.actor.clone();
+        loss
+    }
+}
+
+impl Critic {
+    /// One Adam step on the mean squared error to `target`; the loss and
+    /// the mean Q.
+    fn train(&mut self, x: &[f32], n: usize, target: &[f32]) -> (f32, f32) {
+        let w = &mut self.work;
+        let q = self.net.forward(x, n, &mut w.tape);
+        let mut loss = 0.0;
+        let mut sum_q = 0.0;
+        w.dy.clear();
+        for (q, t) in q.iter().zip(target) {
+            let e = q - t;
+            loss += e * e;
+            sum_q += q;
+            w.dy.push(2.0 * e / n as f32);
+        }
+        w.grads.clear();
+        w.grads.resize(self.net.params().len(), 0.0);
+        self.net
+            .backward(&mut w.tape, &w.dy, Some(&mut w.grads), None);
+        self.opt.step(self.net.params_mut(), &w.grads);
+        (loss / n as f32, sum_q / n as f32)
+    }
+}

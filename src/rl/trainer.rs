@@ -1,0 +1,604 @@
+//! The training loop: behaviour policy, buffers, updates, evaluation, and
+//! the whole state as one serialisable value (so a checkpoint resumes a
+//! run exactly).
+
+use std::collections::VecDeque;
+use std::ops::ControlFlow;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::config::{Algo, Mixing, TrainConfig};
+use super::env::{input_of, GoalEnv};
+use super::norm::RunningNorm;
+use super::replay::{Batch, GoalReward, ReplayBuffer};
+use super::td3::{Imitation, Td3, UpdateStats};
+use super::teacher::{Teacher, TeacherError};
+use super::RlError;
+use crate::envs::panda::env::Observation;
+use crate::rng::gaussian;
+
+/// Evaluation episodes use seeds from here on, apart from any training
+/// episode's, and the same ones at every evaluation.
+pub const EVAL_SEED_BASE: u64 = 1 << 40;
+
+/// Episodes the recent training success rate is taken over.
+const RECENT: usize = 100;
+
+/// Counts that tell what the run went through.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Counters {
+    /// Steps whose action came from the controller.
+    pub controller_steps: u64,
+    /// Steps where the controller failed and the actor acted instead.
+    pub controller_errors: u64,
+    /// Episodes cut short because the env failed (diverged physics).
+    pub env_failures: u64,
+    /// Gradient updates.
+    pub updates: u64,
+}
+
+/// One evaluation, with what training looked like at that point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalPoint {
+    /// Environment steps so far.
+    pub step: u64,
+    /// Success rate of the deterministic actor.
+    pub success: f64,
+    /// Its mean return.
+    pub mean_return: f64,
+    /// Its mean episode length.
+    pub mean_length: f64,
+    /// Success rate of the last training episodes.
+    pub train_success: f64,
+    /// p_LLM now.
+    pub p_llm: f64,
+    /// Means since the previous evaluation (NaN when no update ran).
+    pub critic_loss: f64,
+    /// Mean −Q (actor loss) since the previous evaluation.
+    pub actor_loss: f64,
+    /// Mean imitation loss since the previous evaluation.
+    pub imitation_loss: f64,
+    /// Mean Q1 on training batches since the previous evaluation.
+    pub mean_q: f64,
+    /// Transitions in R_RL.
+    pub rl_transitions: usize,
+    /// Transitions in R_LLM.
+    pub llm_transitions: usize,
+    /// Counters at this point.
+    pub counters: Counters,
+}
+
+/// An evaluation's result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EvalResult {
+    /// Fraction of episodes solved.
+    pub success: f64,
+    /// Mean return.
+    pub mean_return: f64,
+    /// Mean length.
+    pub mean_length: f64,
+}
+
+/// What the loop tells its caller.
+#[derive(Debug)]
+pub enum Event<'a> {
+    /// An episode ended.
+    Episode,
+    /// An evaluation ran.
+    Eval(&'a EvalPoint),
+    /// A checkpoint is due (the caller saves it).
+    Checkpoint,
+}
+
+/// How [`Trainer::run`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stopped {
+    /// All steps done.
+    Finished,
+    /// The caller asked to stop (at an episode boundary).
+    Interrupted,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Window {
+    updates: u64,
+    actor_updates: u64,
+    imitation_updates: u64,
+    critic_loss: f64,
+    actor_loss: f64,
+    imitation_loss: f64,
+    mean_q: f64,
+}
+
+/// Scratch buffers (not part of the state).
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    batch: Batch,
+    imitation: Batch,
+    x: Vec<f32>,
+    nx: Vec<f32>,
+    xn: Vec<f32>,
+    action: Vec<f64>,
+    action32: Vec<f32>,
+}
+
+/// A training run's whole state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Trainer {
+    cfg: TrainConfig,
+    env_name: String,
+    agent: Td3,
+    rl: ReplayBuffer,
+    llm: ReplayBuffer,
+    norm: Option<RunningNorm>,
+    rng: ChaCha8Rng,
+    p_llm: f64,
+    env_steps: u64,
+    episodes: u64,
+    warm_started: bool,
+    next_eval: u64,
+    next_checkpoint: u64,
+    counters: Counters,
+    recent: VecDeque<bool>,
+    window: Window,
+    last: UpdateStats,
+    history: Vec<EvalPoint>,
+    last_controller_error: Option<String>,
+    #[serde(skip)]
+    scratch: Scratch,
+}
+
+/// The seed of training episode `k` of a run seeded `seed`.
+fn episode_seed(seed: u64, k: u64) -> u64 {
+    // splitmix64 of both: distinct runs never share episodes.
+    let mut z = seed
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(k)
+        .wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    (z ^ (z >> 31)) % EVAL_SEED_BASE
+}
+
+impl Trainer {
+    /// A fresh run of `cfg` on `env`.
+    pub fn new<E: GoalEnv>(cfg: TrainConfig, env: &E) -> Result<Trainer, RlError> {
+        cfg.validate().map_err(RlError::Config)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+        let (od, ad, gd) = (env.input_dim(), env.action_dim(), env.goal_dim());
+        let mut agent = Td3::new(cfg.td3.clone(), od, ad, &mut rng);
+        agent.normalize_q = cfg.algo == Algo::RlinguaPlus && cfg.rlingua.normalize_q;
+        Ok(Trainer {
+            env_name: env.name(),
+            agent,
+            rl: ReplayBuffer::new(cfg.buffer_size, od, ad, gd),
+            llm: ReplayBuffer::new(cfg.buffer_size, od, ad, gd),
+            norm: cfg.normalize_obs.then(|| RunningNorm::new(od)),
+            rng,
+            p_llm: if cfg.algo.guided() {
+                cfg.rlingua.p_llm
+            } else {
+                0.0
+            },
+            env_steps: 0,
+            episodes: 0,
+            warm_started: false,
+            next_eval: 0,
+            next_checkpoint: cfg.checkpoint_every,
+            counters: Counters::default(),
+            recent: VecDeque::new(),
+            window: Window::default(),
+            last: UpdateStats::default(),
+            history: Vec::new(),
+            last_controller_error: None,
+            scratch: Scratch::default(),
+            cfg,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &TrainConfig {
+        &self.cfg
+    }
+
+    /// Change the step budget (to extend a resumed run).
+    pub fn set_steps(&mut self, steps: u64) {
+        self.cfg.steps = steps;
+    }
+
+    /// The env the run was made for.
+    pub fn env_name(&self) -> &str {
+        &self.env_name
+    }
+
+    /// Environment steps taken.
+    pub fn env_steps(&self) -> u64 {
+        self.env_steps
+    }
+
+    /// Current p_LLM.
+    pub fn p_llm(&self) -> f64 {
+        self.p_llm
+    }
+
+    /// Success rate of the last (up to 100) training episodes.
+    pub fn recent_success(&self) -> f64 {
+        if self.recent.is_empty() {
+            return 0.0;
+        }
+        self.recent.iter().filter(|s| **s).count() as f64 / self.recent.len() as f64
+    }
+
+    /// What the last update measured.
+    pub fn last_update(&self) -> UpdateStats {
+        self.last
+    }
+
+    /// The counters.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// The last controller error, if any.
+    pub fn last_controller_error(&self) -> Option<&str> {
+        self.last_controller_error.as_deref()
+    }
+
+    /// Every evaluation so far.
+    pub fn history(&self) -> &[EvalPoint] {
+        &self.history
+    }
+
+    /// The agent.
+    pub fn agent(&self) -> &Td3 {
+        &self.agent
+    }
+
+    /// Train until the step budget is spent or `on` breaks. Evaluations
+    /// (at the start, every `eval_every` steps and at the end) and
+    /// checkpoints happen at episode boundaries once their step mark is
+    /// passed; `on` is told of each.
+    pub fn run<'t, E: GoalEnv>(
+        &mut self,
+        env: &mut E,
+        mut teacher: Option<&mut (dyn Teacher + 't)>,
+        on: &mut dyn FnMut(&Trainer, Event) -> ControlFlow<()>,
+    ) -> Result<Stopped, RlError> {
+        if env.name() != self.env_name || env.input_dim() != self.agent.obs_dim() {
+            return Err(RlError::Mismatch {
+                wanted: self.env_name.clone(),
+                found: env.name(),
+            });
+        }
+        if self.cfg.algo.guided() && teacher.is_none() {
+            return Err(RlError::NoController(self.cfg.algo.name()));
+        }
+        if !self.warm_started {
+            self.warm_start(env, teacher.as_deref_mut())?;
+            self.warm_started = true;
+        }
+        loop {
+            let done = self.env_steps >= self.cfg.steps;
+            let evaluated = self
+                .history
+                .last()
+                .is_some_and(|p| p.step == self.env_steps);
+            if self.env_steps >= self.next_eval || (done && !evaluated) {
+                let point = self.eval_point(env);
+                self.history.push(point);
+                self.next_eval = (self.env_steps / self.cfg.eval_every + 1) * self.cfg.eval_every;
+                if on(self, Event::Eval(self.history.last().expect("pushed"))).is_break() {
+                    return Ok(Stopped::Interrupted);
+                }
+            }
+            if self.cfg.checkpoint_every > 0 && self.env_steps >= self.next_checkpoint {
+                self.next_checkpoint =
+                    (self.env_steps / self.cfg.checkpoint_every + 1) * self.cfg.checkpoint_every;
+                if on(self, Event::Checkpoint).is_break() {
+                    return Ok(Stopped::Interrupted);
+                }
+            }
+            if done {
+                return Ok(Stopped::Finished);
+            }
+            self.episode(env, teacher.as_deref_mut(), false)?;
+            if on(self, Event::Episode).is_break() {
+                return Ok(Stopped::Interrupted);
+            }
+        }
+    }
+
+    fn warm_start<'t, E: GoalEnv>(
+        &mut self,
+        env: &mut E,
+        mut teacher: Option<&mut (dyn Teacher + 't)>,
+    ) -> Result<(), RlError> {
+        let r = &self.cfg.rlingua;
+        if self.cfg.algo != Algo::RlinguaPlus || r.warm_start_episodes == 0 {
+            return Ok(());
+        }
+        let (episodes, updates) = (r.warm_start_episodes, r.warm_start_updates);
+        for _ in 0..episodes {
+            self.episode(env, teacher.as_deref_mut(), true)?;
+        }
+        if self.llm.is_empty() {
+            return Ok(());
+        }
+        let b = self.cfg.td3.batch_size;
+        for _ in 0..updates {
+            let im = &mut self.scratch.imitation;
+            im.clear();
+            self.llm.sample_into(b, &mut self.rng, None, im);
+            if let Some(n) = &self.norm {
+                n.apply(&mut im.obs);
+            }
+            let loss = self.agent.clone_step(im);
+            if !loss.is_finite() {
+                return Err(RlError::Diverged(self.env_steps));
+            }
+        }
+        Ok(())
+    }
+
+    /// One training episode. `warm`: the controller acts throughout and no
+    /// update runs (the behaviour-cloning warm start).
+    fn episode<'t, E: GoalEnv>(
+        &mut self,
+        env: &mut E,
+        mut teacher: Option<&mut (dyn Teacher + 't)>,
+        warm: bool,
+    ) -> Result<(), RlError> {
+        let seed = episode_seed(self.cfg.seed, self.episodes);
+        self.episodes += 1;
+        let ad = env.action_dim();
+        let mut s = std::mem::take(&mut self.scratch);
+        s.action.resize(ad, 0.0);
+        s.action32.resize(ad, 0.0);
+        let mut obs = env.reset(seed);
+        input_of(&obs, &mut s.x);
+        let mut use_teacher = false;
+        let mut success = false;
+        let guided = self.cfg.algo.guided();
+        for t in 0.. {
+            if guided {
+                use_teacher = warm
+                    || match self.cfg.rlingua.mixing {
+                        Mixing::Step => self.rng.random::<f64>() < self.p_llm,
+                        Mixing::Episode if t == 0 => self.rng.random::<f64>() < self.p_llm,
+                        Mixing::Segment(k) if t % k == 0 => self.rng.random::<f64>() < self.p_llm,
+                        _ => use_teacher,
+                    };
+            }
+            if let Some(n) = &mut self.norm {
+                n.update(&s.x);
+            }
+            let mut from_teacher = false;
+            if let (true, Some(teacher)) = (use_teacher, teacher.as_deref_mut()) {
+                match teacher.act(&obs, &mut s.action) {
+                    Ok(()) => {
+                        from_teacher = true;
+                        self.counters.controller_steps += 1;
+                    }
+                    Err(e) => {
+                        self.counters.controller_errors += 1;
+                        self.last_controller_error = Some(format!("step {}: {e}", self.env_steps));
+                    }
+                }
+            }
+            if guided && !warm {
+                self.p_llm *= self.cfg.rlingua.anneal;
+            }
+            if !from_teacher {
+                self.actor_action(&mut s);
+            }
+            let step = match env.step(&s.action) {
+                Ok(step) => step,
+                Err(_) => {
+                    // Physics that blows up ends the episode; its last
+                    // transition is not stored.
+                    self.counters.env_failures += 1;
+                    break;
+                }
+            };
+            input_of(&step.obs, &mut s.nx);
+            for (d, a) in s.action32.iter_mut().zip(&s.action) {
+                *d = *a as f32;
+            }
+            let buffer = if from_teacher {
+                &mut self.llm
+            } else {
+                &mut self.rl
+            };
+            buffer.push(
+                &s.x,
+                &s.action32,
+                step.reward as f32,
+                &s.nx,
+                step.terminated,
+            );
+            self.env_steps += 1;
+            if !warm && self.env_steps > self.cfg.learning_starts {
+                self.train_step(env, &mut s)?;
+            }
+            if step.terminated || step.truncated {
+                success = step.info.is_success;
+                break;
+            }
+            obs = step.obs;
+            std::mem::swap(&mut s.x, &mut s.nx);
+        }
+        self.rl.end_episode();
+        self.llm.end_episode();
+        self.recent.push_back(success);
+        if self.recent.len() > RECENT {
+            self.recent.pop_front();
+        }
+        self.scratch = s;
+        Ok(())
+    }
+
+    /// The actor's action (uniform random before learning starts), with
+    /// Gaussian exploration noise, into `s.action`.
+    fn actor_action(&mut self, s: &mut Scratch) {
+        if self.env_steps < self.cfg.learning_starts {
+            for a in &mut s.action {
+                *a = self.rng.random_range(-1.0..1.0);
+            }
+            return;
+        }
+        s.xn.clone_from(&s.x);
+        if let Some(n) = &self.norm {
+            n.apply(&mut s.xn);
+        }
+        self.agent.act(&s.xn, &mut s.action32);
+        let sigma = f64::from(self.cfg.exploration_noise);
+        for (a, &p) in s.action.iter_mut().zip(&s.action32) {
+            *a = (f64::from(p) + sigma * gaussian(&mut self.rng)).clamp(-1.0, 1.0);
+        }
+    }
+
+    fn train_step<E: GoalEnv>(&mut self, env: &E, s: &mut Scratch) -> Result<(), RlError> {
+        let b = self.cfg.td3.batch_size;
+        let r = &self.cfg.rlingua;
+        let plus = self.cfg.algo == Algo::RlinguaPlus;
+        let her = self.cfg.her.then(|| {
+            (
+                env as &dyn GoalReward,
+                1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64),
+            )
+        });
+        let (n_rl, n_llm) = (self.rl.len(), self.llm.len());
+        let from_llm = match (plus && r.llm_for_critics, n_rl, n_llm) {
+            (_, 0, 0) => return Ok(()),
+            (false, 0, _) => return Ok(()),
+            (true, 0, _) => b,
+            (true, _, _) => (b as f64 * n_llm as f64 / (n_rl + n_llm) as f64).round() as usize,
+            (false, _, _) => 0,
+        };
+        let batch = &mut s.batch;
+        batch.clear();
+        if b > from_llm {
+            self.rl.sample_into(b - from_llm, &mut self.rng, her, batch);
+        }
+        if from_llm > 0 {
+            self.llm.sample_into(from_llm, &mut self.rng, her, batch);
+        }
+        let imitate = self.cfg.algo.guided() && n_llm > 0 && r.imitation > 0.0;
+        if imitate {
+            s.imitation.clear();
+            // No relabelling: the controller's action answers the real goal.
+            self.llm
+                .sample_into(b, &mut self.rng, None, &mut s.imitation);
+        }
+        if let Some(n) = &self.norm {
+            n.apply(&mut batch.obs);
+            n.apply(&mut batch.next_obs);
+            if imitate {
+                n.apply(&mut s.imitation.obs);
+            }
+        }
+        let imitation = imitate.then_some(Imitation {
+            batch: &s.imitation,
+            weight: r.imitation,
+        });
+        let stats = self.agent.update(batch, imitation, &mut self.rng);
+        if !stats.critic_loss.is_finite() || stats.actor_loss.is_some_and(|l| !l.is_finite()) {
+            return Err(RlError::Diverged(self.env_steps));
+        }
+        self.counters.updates += 1;
+        let w = &mut self.window;
+        w.updates += 1;
+        w.critic_loss += f64::from(stats.critic_loss);
+        w.mean_q += f64::from(stats.mean_q);
+        if let Some(l) = stats.actor_loss {
+            w.actor_updates += 1;
+            w.actor_loss += f64::from(l);
+        }
+        if let Some(l) = stats.imitation_loss {
+            w.imitation_updates += 1;
+            w.imitation_loss += f64::from(l);
+        }
+        self.last = stats;
+        Ok(())
+    }
+
+    fn eval_point<E: GoalEnv>(&mut self, env: &mut E) -> EvalPoint {
+        let e = self.evaluate(env, self.cfg.eval_episodes);
+        let w = std::mem::take(&mut self.window);
+        let mean = |sum: f64, n: u64| if n == 0 { f64::NAN } else { sum / n as f64 };
+        EvalPoint {
+            step: self.env_steps,
+            success: e.success,
+            mean_return: e.mean_return,
+            mean_length: e.mean_length,
+            train_success: self.recent_success(),
+            p_llm: self.p_llm,
+            critic_loss: mean(w.critic_loss, w.updates),
+            actor_loss: mean(w.actor_loss, w.actor_updates),
+            imitation_loss: mean(w.imitation_loss, w.imitation_updates),
+            mean_q: mean(w.mean_q, w.updates),
+            rl_transitions: self.rl.len(),
+            llm_transitions: self.llm.len(),
+            counters: self.counters,
+        }
+    }
+
+    /// The deterministic actor on `episodes` fixed evaluation episodes.
+    /// Touches nothing the training uses.
+    pub fn evaluate<E: GoalEnv>(&mut self, env: &mut E, episodes: usize) -> EvalResult {
+        let mut s = std::mem::take(&mut self.scratch);
+        s.action.resize(env.action_dim(), 0.0);
+        s.action32.resize(env.action_dim(), 0.0);
+        let agent = &mut self.agent;
+        let norm = &self.norm;
+        let mut actor = |obs: &Observation, action: &mut [f64]| -> Result<(), TeacherError> {
+            input_of(obs, &mut s.x);
+            if let Some(n) = norm {
+                n.apply(&mut s.x);
+            }
+            agent.act(&s.x, &mut s.action32);
+            for (a, &p) in action.iter_mut().zip(&s.action32) {
+                *a = f64::from(p);
+            }
+            Ok(())
+        };
+        let result = evaluate_with(env, episodes, &mut actor);
+        self.scratch = s;
+        result
+    }
+}
+
+/// Run `policy` on the fixed evaluation episodes. A policy failure ends
+/// its episode unsolved.
+pub fn evaluate_with<E: GoalEnv>(
+    env: &mut E,
+    episodes: usize,
+    policy: &mut dyn Teacher,
+) -> EvalResult {
+    let (mut successes, mut ret, mut len) = (0usize, 0.0, 0usize);
+    let mut action = vec![0.0; env.action_dim()];
+    for k in 0..episodes {
+        let mut obs = env.reset(EVAL_SEED_BASE + k as u64);
+        loop {
+            if policy.act(&obs, &mut action).is_err() {
+                break;
+            }
+            let Ok(step) = env.step(&action) else { break };
+            ret += step.reward;
+            len += 1;
+            if step.terminated || step.truncated {
+                successes += usize::from(step.info.is_success);
+                break;
+            }
+            obs = step.obs;
+        }
+    }
+    let n = episodes.max(1) as f64;
+    EvalResult {
+        success: successes as f64 / n,
+        mean_return: ret / n,
+        mean_length: len as f64 / n,
+    }
+}

@@ -1,0 +1,256 @@
+//! TD3 and RLingua on small fixtures: learning, buffer routing, p_LLM
+//! decay, the imitation term, resume, and controllers that fail.
+
+use std::ops::ControlFlow;
+
+use lingo::envs::panda::env::{ControlMode, Observation, PandaEnv, RewardType};
+use lingo::envs::panda::task::Task;
+use lingo::rl::config::{Algo, Mixing, TrainConfig};
+use lingo::rl::point::PointEnv;
+use lingo::rl::teacher::{ControllerTeacher, Teacher, TeacherError};
+use lingo::rl::trainer::{evaluate_with, Event, Stopped, EVAL_SEED_BASE};
+use lingo::rl::Trainer;
+use lingo::runtime::Controller;
+
+fn small(algo: Algo, steps: u64) -> TrainConfig {
+    let mut cfg = TrainConfig::for_algo(algo);
+    cfg.steps = steps;
+    cfg.td3.hidden = vec![64, 64];
+    cfg.td3.batch_size = 64;
+    cfg.eval_every = 500;
+    cfg.eval_episodes = 10;
+    cfg.checkpoint_every = 0;
+    cfg.buffer_size = 100_000;
+    cfg
+}
+
+fn go(_: &Trainer, _: Event) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+/// Full speed toward the goal: the point env's optimal policy.
+fn toward(obs: &Observation, action: &mut [f64]) -> Result<(), TeacherError> {
+    action[0] = ((obs.desired_goal[0] - obs.observation[0]) / 0.1).clamp(-1.0, 1.0);
+    Ok(())
+}
+
+#[test]
+fn td3_learns_the_point_task_to_near_optimal_return() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::Td3, 4000);
+    cfg.eval_every = 4000;
+    cfg.eval_episodes = 20;
+    cfg.seed = 1;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    assert_eq!(t.run(&mut env, None, &mut go).unwrap(), Stopped::Finished);
+    let learned = t.history().last().unwrap().mean_return;
+    let optimal: f64 = (0..20)
+        .map(|k| PointEnv::optimal_return(EVAL_SEED_BASE + k))
+        .sum::<f64>()
+        / 20.0;
+    let untrained = t.history()[0].mean_return;
+    // Returns are negative distances summed over 20 steps.
+    assert!(
+        learned > optimal - 0.15 * optimal.abs().max(1.0),
+        "learned {learned:.3}, optimal {optimal:.3}, untrained {untrained:.3}"
+    );
+}
+
+#[test]
+fn rlingua_routes_controller_steps_to_r_llm_and_decays_p_llm_per_step() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::Rlingua, 400);
+    cfg.rlingua.p_llm = 0.5;
+    cfg.rlingua.anneal = 0.999;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut teacher = toward;
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let last = t.history().last().unwrap();
+    let c = t.counters();
+    assert_eq!(last.step, 400);
+    assert_eq!(c.controller_steps as usize, last.llm_transitions);
+    assert_eq!(last.rl_transitions + last.llm_transitions, 400);
+    // About half the early steps, fewer later: between 20% and 50% overall.
+    assert!(
+        (80..200).contains(&c.controller_steps),
+        "controller steps {}",
+        c.controller_steps
+    );
+    assert!((t.p_llm() - 0.5 * 0.999_f64.powi(400)).abs() < 1e-12);
+    // The imitation term ran and was measured.
+    assert!(last.imitation_loss.is_finite());
+    // Paper: one draw per step; critics only from R_RL.
+    assert_eq!(t.config().rlingua.mixing, Mixing::Step);
+    assert!(!t.config().rlingua.llm_for_critics);
+}
+
+#[test]
+fn td3_uses_no_controller_and_rlingua_requires_one() {
+    let mut env = PointEnv::default();
+    let mut t = Trainer::new(small(Algo::Td3, 100), &env).unwrap();
+    t.run(&mut env, None, &mut go).unwrap();
+    assert_eq!(t.counters().controller_steps, 0);
+    assert_eq!(t.history().last().unwrap().llm_transitions, 0);
+    let mut t = Trainer::new(small(Algo::Rlingua, 100), &env).unwrap();
+    let err = t.run(&mut env, None, &mut go).unwrap_err();
+    assert!(err.to_string().contains("--controller"), "{err}");
+}
+
+#[test]
+fn per_episode_mixing_hands_whole_episodes_to_the_controller() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 600);
+    cfg.rlingua.warm_start_episodes = 0;
+    cfg.rlingua.anneal = 1.0;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut teacher = toward;
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let last = t.history().last().unwrap();
+    // Episodes are 20 steps: each buffer holds whole episodes.
+    assert_eq!(last.llm_transitions % 20, 0);
+    assert_eq!(last.rl_transitions % 20, 0);
+    assert!(last.llm_transitions > 0 && last.rl_transitions > 0);
+}
+
+#[test]
+fn the_imitation_term_pulls_the_actor_to_the_controller() {
+    // With only the imitation term's warm start, the actor copies the
+    // controller on the point task.
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 0);
+    cfg.rlingua.warm_start_episodes = 30;
+    cfg.rlingua.warm_start_updates = 1500;
+    cfg.eval_episodes = 20;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut teacher = toward;
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let cloned = t.history()[0].mean_return;
+    let controller = evaluate_with(&mut env, 20, &mut toward).mean_return;
+    assert!(
+        cloned > controller - 0.2 * controller.abs(),
+        "cloned {cloned:.3}, controller {controller:.3}"
+    );
+    assert_eq!(
+        t.env_steps(),
+        30 * 20,
+        "warm-start steps count as env steps"
+    );
+}
+
+#[test]
+fn resuming_a_checkpoint_gives_the_same_run() {
+    let dir = tempdir();
+    let path = dir.join("run.ckpt");
+    let cfg = || {
+        let mut cfg = small(Algo::RlinguaPlus, 1200);
+        cfg.rlingua.warm_start_episodes = 2;
+        cfg.rlingua.warm_start_updates = 20;
+        cfg.normalize_obs = true;
+        cfg.eval_every = 300;
+        cfg.checkpoint_every = 500;
+        cfg
+    };
+    let mut env = PointEnv::default();
+    let mut whole = Trainer::new(cfg(), &env).unwrap();
+    whole.run(&mut env, Some(&mut toward), &mut go).unwrap();
+
+    let mut first = Trainer::new(cfg(), &env).unwrap();
+    let stopped = first
+        .run(&mut env, Some(&mut toward), &mut |t, e| match e {
+            Event::Checkpoint => {
+                t.save(&path).unwrap();
+                ControlFlow::Break(())
+            }
+            _ => ControlFlow::Continue(()),
+        })
+        .unwrap();
+    assert_eq!(stopped, Stopped::Interrupted);
+    drop(first);
+    let mut resumed = Trainer::load(&path).unwrap();
+    assert!(resumed.env_steps() >= 500 && resumed.env_steps() < 1200);
+    resumed.run(&mut env, Some(&mut toward), &mut go).unwrap();
+    // Debug text: NaN (no update yet at step 0) compares unequal to itself.
+    assert_eq!(
+        format!("{:?}", resumed.history()),
+        format!("{:?}", whole.history())
+    );
+    assert_eq!(resumed.agent().actor(), whole.agent().actor());
+}
+
+#[test]
+fn a_damaged_checkpoint_is_a_clear_error() {
+    let dir = tempdir();
+    let path = dir.join("bad.ckpt");
+    std::fs::write(&path, b"not a checkpoint").unwrap();
+    let err = Trainer::load(&path).unwrap_err().to_string();
+    assert!(err.contains("not a lingo training checkpoint"), "{err}");
+    let env = PointEnv::default();
+    let t = Trainer::new(small(Algo::Td3, 10), &env).unwrap();
+    t.save(&path).unwrap();
+    let mut bytes = std::fs::read(&path).unwrap();
+    bytes.truncate(bytes.len() / 2);
+    std::fs::write(&path, bytes).unwrap();
+    let err = Trainer::load(&path).unwrap_err().to_string();
+    assert!(err.contains("damaged"), "{err}");
+}
+
+/// A controller that fails every third call falls back to the actor, and
+/// the failures are counted.
+#[test]
+fn a_failing_controller_falls_back_to_the_actor_and_is_counted() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::Rlingua, 300);
+    cfg.rlingua.p_llm = 1.0;
+    cfg.rlingua.anneal = 1.0;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut calls = 0;
+    let mut flaky = |obs: &Observation, a: &mut [f64]| {
+        calls += 1;
+        if calls % 3 == 0 {
+            return Err(TeacherError::Other("boom".into()));
+        }
+        toward(obs, a)
+    };
+    t.run(&mut env, Some(&mut flaky), &mut go).unwrap();
+    let c = t.counters();
+    assert_eq!(c.controller_errors, 100);
+    assert_eq!(c.controller_steps, 200);
+    let last = t.history().last().unwrap();
+    assert_eq!(last.rl_transitions, 100);
+    assert!(t.last_controller_error().unwrap().contains("boom"));
+}
+
+/// A lingo controller whose output becomes NaN mid-episode, on the Panda.
+#[test]
+fn a_lingo_controller_returning_nan_is_reported_and_training_goes_on() {
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    let source = "fn controller(gripper_position, target_position) {
+        let d = target_position - gripper_position;
+        if gripper_position[2] > 0.1 { d * 0.0 / 0.0 } else { clip(d, -0.05, 0.05) }
+    }";
+    let c = Controller::compile(source, &schema).unwrap();
+    let mut teacher = ControllerTeacher::new(Task::Reach, c);
+    let mut env = PandaEnv::new(Task::Reach, RewardType::Sparse, ControlMode::EndEffector);
+    let mut cfg = small(Algo::Rlingua, 120);
+    cfg.rlingua.p_llm = 1.0;
+    cfg.rlingua.anneal = 1.0;
+    cfg.eval_episodes = 1;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    t.run(&mut env, Some(&mut teacher as &mut dyn Teacher), &mut go)
+        .unwrap();
+    let c = t.counters();
+    assert!(c.controller_errors > 0, "{c:?}");
+    assert_eq!(c.controller_errors + c.controller_steps, t.env_steps());
+    let why = t.last_controller_error().unwrap();
+    assert!(why.contains("controller error"), "{why}");
+}
+
+fn tempdir() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "lingo-rl-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
