@@ -100,6 +100,29 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
     },
+    /// Train a policy on a Panda task with TD3 or RLingua.
+    ///
+    /// Writes into `--out`: `checkpoint.ckpt` (every `--checkpoint-every`
+    /// steps, at the end and on Ctrl-C, atomically), `metrics.csv` (one row
+    /// per evaluation), `curve.png`, `config.toml` and, for RLingua, a copy
+    /// of the controller. `--resume` continues the run in `--out` exactly.
+    ///
+    /// Exit status: 0 when done, 130 when interrupted (the checkpoint is
+    /// saved), 2 for usage and configuration errors (a controller that does
+    /// not check, an existing run without --resume, ...).
+    Train(TrainArgs),
+    /// Evaluate a saved actor on its task (deterministic, fixed seeds).
+    Eval {
+        /// A checkpoint written by `lingo train`.
+        #[arg(long)]
+        checkpoint: PathBuf,
+        /// Episodes.
+        #[arg(long, default_value_t = 50)]
+        episodes: usize,
+    },
+    /// Experiments that compare algorithms over seeds.
+    #[command(subcommand)]
+    Experiment(Experiment),
     /// Run reward programs on a MuJoCo robot with model-predictive control.
     ///
     /// The programs' plans run one after another on the same simulation.
@@ -216,6 +239,158 @@ pub enum Generate {
         #[command(flatten)]
         llm: LlmArgs,
     },
+}
+
+/// `lingo train`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct TrainArgs {
+    /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack.
+    #[arg(long)]
+    pub env: String,
+    /// td3, rlingua (the paper) or rlingua-plus (this project's changes).
+    #[arg(long, value_enum, default_value_t = AlgoArg::Td3)]
+    pub algo: AlgoArg,
+    /// The controller RLingua learns from: a lingo program or raw LLM answer.
+    #[arg(long, value_name = "FILE")]
+    pub controller: Option<PathBuf>,
+    /// Environment steps.
+    #[arg(long, default_value_t = 100_000)]
+    pub steps: u64,
+    /// Seed of the run.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The run's directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Continue the run in `--out` from its checkpoint (`--steps` may
+    /// extend it).
+    #[arg(long)]
+    pub resume: bool,
+    /// Dense reward (−distance) instead of sparse.
+    #[arg(long)]
+    pub dense: bool,
+    #[command(flatten)]
+    pub knobs: TrainKnobs,
+}
+
+/// Settings shared by `lingo train` and `lingo experiment`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct TrainKnobs {
+    /// Evaluate every this many steps.
+    #[arg(long, default_value_t = 5000)]
+    pub eval_every: u64,
+    /// Deterministic episodes per evaluation.
+    #[arg(long, default_value_t = 50)]
+    pub eval_episodes: usize,
+    /// Checkpoint every this many steps (0: only at the end).
+    #[arg(long, default_value_t = 10_000)]
+    pub checkpoint_every: u64,
+    /// Hidden layer sizes of actor and critics.
+    #[arg(long, value_delimiter = ',', default_value = "400,300")]
+    pub hidden: Vec<usize>,
+    /// Threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Hindsight relabelling (future, 4 goals); default: on for
+    /// rlingua-plus only.
+    #[arg(long)]
+    pub her: Option<bool>,
+    /// When the controller acts: step, episode or segment:K (default:
+    /// step for rlingua, episode for rlingua-plus).
+    #[arg(long, value_parser = parse_mixing)]
+    pub mix: Option<lingo::rl::config::Mixing>,
+    /// rlingua-plus: train the critics on the controller's transitions too.
+    #[arg(long)]
+    pub llm_critics: Option<bool>,
+    /// rlingua-plus: divide −Q by the batch's mean |Q| (TD3+BC).
+    #[arg(long)]
+    pub normalize_q: Option<bool>,
+    /// rlingua-plus: controller episodes for the behaviour-cloning warm
+    /// start (0: none).
+    #[arg(long)]
+    pub warm_start: Option<usize>,
+    /// rlingua-plus: actor updates of the warm start.
+    #[arg(long)]
+    pub warm_start_updates: Option<usize>,
+    /// Initial probability of the controller acting.
+    #[arg(long)]
+    pub p_llm: Option<f64>,
+    /// p_LLM's decay per step.
+    #[arg(long)]
+    pub anneal: Option<f64>,
+    /// λ_IM, the imitation weight.
+    #[arg(long)]
+    pub imitation: Option<f32>,
+    /// Discount (default: 0.99 for td3, 0.975 for rlingua).
+    #[arg(long)]
+    pub gamma: Option<f32>,
+    /// Normalise network inputs with running statistics.
+    #[arg(long)]
+    pub normalize_obs: bool,
+}
+
+fn parse_mixing(s: &str) -> Result<lingo::rl::config::Mixing, String> {
+    use lingo::rl::config::Mixing;
+    match s {
+        "step" => Ok(Mixing::Step),
+        "episode" => Ok(Mixing::Episode),
+        _ => match s.strip_prefix("segment:").map(str::parse::<usize>) {
+            Some(Ok(k)) if k > 0 => Ok(Mixing::Segment(k)),
+            _ => Err(format!("`{s}`: use step, episode or segment:K (K ≥ 1)")),
+        },
+    }
+}
+
+/// `lingo experiment`.
+#[derive(Subcommand, Debug, Clone)]
+pub enum Experiment {
+    /// TD3, RLingua, RLingua-plus and the controller alone over seeds: one
+    /// plot of mean evaluation success against environment steps with a
+    /// band over seeds, and a table.
+    SampleEfficiency {
+        /// The Panda task.
+        #[arg(long)]
+        env: String,
+        /// The controller RLingua learns from.
+        #[arg(long, value_name = "FILE")]
+        controller: PathBuf,
+        /// Seeds per algorithm (0, 1, ...).
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+        /// Environment steps per run.
+        #[arg(long, default_value_t = 100_000)]
+        steps: u64,
+        /// Algorithms to run.
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "td3,rlingua,rlingua-plus"
+        )]
+        algos: Vec<AlgoArg>,
+        /// Where the runs, plot and table go.
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        knobs: TrainKnobs,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AlgoArg {
+    Td3,
+    Rlingua,
+    RlinguaPlus,
+}
+
+impl From<AlgoArg> for lingo::rl::config::Algo {
+    fn from(a: AlgoArg) -> Self {
+        match a {
+            AlgoArg::Td3 => Self::Td3,
+            AlgoArg::Rlingua => Self::Rlingua,
+            AlgoArg::RlinguaPlus => Self::RlinguaPlus,
+        }
+    }
 }
 
 /// How to reach the model; shared by `generate` and `chat`.

@@ -11,6 +11,7 @@ mod mpc;
 mod plot;
 mod run;
 mod schema;
+mod train;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -57,6 +58,28 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             trace.as_deref(),
             plot.as_deref(),
         ),
+        Command::Train(a) => train::train(&a),
+        Command::Eval {
+            checkpoint,
+            episodes,
+        } => train::eval(&checkpoint, episodes),
+        Command::Experiment(args::Experiment::SampleEfficiency {
+            env,
+            controller,
+            seeds,
+            steps,
+            algos,
+            out,
+            knobs,
+        }) => train::sample_efficiency(&train::Experiment {
+            env: &env,
+            controller: &controller,
+            seeds,
+            steps,
+            algos: &algos,
+            out: &out,
+            knobs: &knobs,
+        }),
         Command::Mpc {
             robot,
             reward,

@@ -123,7 +123,12 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         title: "weighted reward terms".into(),
         series: term_series,
     });
-    draw_time_series(&png, &format!("lingo mpc: {}", robot.name()), &panels)?;
+    draw_time_series(
+        &png,
+        &format!("lingo mpc: {}", robot.name()),
+        "time (s)",
+        &panels,
+    )?;
 
     let last = traj.rows.last();
     println!(

@@ -107,8 +107,9 @@ pub struct Panel {
     pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
-/// Draw panels stacked vertically, sharing the time axis (`lingo mpc`).
-pub fn draw_time_series(path: &Path, title: &str, panels: &[Panel]) -> Result<bool> {
+/// Draw panels stacked vertically, sharing the x axis (`lingo mpc`,
+/// `lingo train`).
+pub fn draw_time_series(path: &Path, title: &str, x_desc: &str, panels: &[Panel]) -> Result<bool> {
     let labelled = font();
     let height = 40 + 260 * panels.len().max(1) as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
@@ -145,7 +146,7 @@ pub fn draw_time_series(path: &Path, title: &str, panels: &[Panel]) -> Result<bo
         if labelled {
             chart
                 .configure_mesh()
-                .x_desc("time (s)")
+                .x_desc(x_desc)
                 .draw()
                 .map_err(|e| anyhow!("{e}"))?;
         }
@@ -168,6 +169,74 @@ pub fn draw_time_series(path: &Path, title: &str, panels: &[Panel]) -> Result<bo
                 .draw()
                 .map_err(|e| anyhow!("{e}"))?;
         }
+    }
+    root.present()
+        .map_err(|e| anyhow!("writing {}: {e}", path.display()))?;
+    Ok(labelled)
+}
+
+/// A mean line with a shaded range: (x, mean, low, high) points.
+pub struct Band {
+    pub name: String,
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+/// Draw mean lines with shaded ranges on one chart with y in [0, 1]
+/// (`lingo experiment`).
+pub fn draw_bands(path: &Path, title: &str, x_desc: &str, bands: &[Band]) -> Result<bool> {
+    let labelled = font();
+    let root = BitMapBackend::new(path, (1000, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+    let x1 = bands
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| p.0))
+        .fold(1.0, f64::max);
+    let mut b = ChartBuilder::on(&root);
+    b.margin(16).x_label_area_size(40).y_label_area_size(55);
+    if labelled {
+        b.caption(title, ("sans-serif", 20));
+    }
+    let mut chart = b
+        .build_cartesian_2d(0.0..x1, 0.0..1.05)
+        .map_err(|e| anyhow!("{e}"))?;
+    if labelled {
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc("success")
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
+    }
+    for (i, band) in bands.iter().enumerate() {
+        let colour = Palette99::pick(i);
+        let mut outline: Vec<(f64, f64)> = band.points.iter().map(|p| (p.0, p.3)).collect();
+        outline.extend(band.points.iter().rev().map(|p| (p.0, p.2)));
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                outline,
+                colour.mix(0.2).filled(),
+            )))
+            .map_err(|e| anyhow!("{e}"))?;
+        let s = chart
+            .draw_series(LineSeries::new(
+                band.points.iter().map(|p| (p.0, p.1)),
+                colour.stroke_width(2),
+            ))
+            .map_err(|e| anyhow!("{e}"))?;
+        if labelled {
+            s.label(band.name.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+            });
+        }
+    }
+    if labelled {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
     }
     root.present()
         .map_err(|e| anyhow!("writing {}: {e}", path.display()))?;

@@ -163,10 +163,9 @@ impl Mlp {
             let (n_in, n_out) = (self.sizes[l], self.sizes[l + 1]);
             let y = &tape.acts[l + 1];
             if l + 1 < layers {
+                // A select, not a branch, so the loop vectorises.
                 for (d, &v) in delta.iter_mut().zip(y) {
-                    if v <= 0.0 {
-                        *d = 0.0;
-                    }
+                    *d = if v > 0.0 { *d } else { 0.0 };
                 }
             } else if self.output == Output::Tanh {
                 for (d, &v) in delta.iter_mut().zip(y) {

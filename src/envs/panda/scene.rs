@@ -128,13 +128,7 @@ impl Scene {
             m.base[1] as f32,
             m.base[2] as f32
         ]));
-        colliders.insert_with_parent(
-            ColliderBuilder::capsule_z(0.08, 0.07)
-                .translation(vector![0.0, 0.0, 0.1])
-                .density(0.0),
-            base,
-            &mut bodies,
-        );
+
         let mut links = [base; 7];
         let mut arm_joints = Vec::new();
         let mut arm_frames = [(Isometry::identity(), Isometry::identity()); 7];
@@ -153,8 +147,13 @@ impl Scene {
                 Some(n) => Vector3::new(n.a, -n.d * n.alpha.sin(), n.d * n.alpha.cos()),
                 None => Vector3::new(0.0, 0.0, m.flange_d),
             };
+            // Link 0's capsule reaches down to 1 cm above the base, so it
+            // is also the pedestal: an object hitting a collider on the
+            // fixed multibody root panics inside rapier 0.26
+            // (generic_one_body_constraint unwraps a missing link), and the
+            // capsule is symmetric about joint 1's axis anyway.
             let from = if i == 0 {
-                Vector3::new(0.0, 0.0, -j.d + 0.1)
+                Vector3::new(0.0, 0.0, -j.d + j.radius + 0.01)
             } else {
                 Vector3::zeros()
             };

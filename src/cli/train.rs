@@ -1,0 +1,589 @@
+//! `lingo train`, `lingo eval` and `lingo experiment sample-efficiency`.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
+
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
+
+use super::args::{AlgoArg, TrainArgs, TrainKnobs};
+use super::plot::{draw_bands, draw_time_series, Band, Panel};
+use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
+use lingo::envs::panda::task::Task;
+use lingo::rl::config::{Algo, TrainConfig};
+use lingo::rl::teacher::{ControllerTeacher, Teacher};
+use lingo::rl::trainer::{evaluate_with, EvalPoint, Event, Stopped};
+use lingo::rl::Trainer;
+use lingo::runtime::Controller;
+
+const CHECKPOINT: &str = "checkpoint.ckpt";
+const META: &str = "run.toml";
+const CONTROLLER_COPY: &str = "controller.rhai";
+
+/// What a run directory says about its env (the trainer holds the rest).
+#[derive(Serialize, Deserialize)]
+struct RunMeta {
+    env: String,
+    algo: String,
+    dense: bool,
+    /// For the reader; the checkpoint holds the configuration in force.
+    config: Option<TrainConfig>,
+}
+
+/// Set by Ctrl-C; the loop stops at the next episode boundary and saves.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+fn install_ctrl_c() {
+    static ONCE: OnceLock<()> = OnceLock::new();
+    ONCE.get_or_init(|| {
+        let _ = ctrlc::set_handler(|| {
+            if INTERRUPTED.swap(true, Ordering::SeqCst) {
+                // A second Ctrl-C: the last checkpoint on disk is whole.
+                std::process::exit(130);
+            }
+        });
+    });
+}
+
+fn set_threads(threads: Option<usize>) -> Result<()> {
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global()
+            .context("setting the thread count")?;
+    }
+    Ok(())
+}
+
+fn task_of(env: &str) -> Result<Task> {
+    Task::parse(env).with_context(|| {
+        format!("unknown env `{env}`; choose PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack")
+    })
+}
+
+fn make_env(task: Task, dense: bool) -> PandaEnv {
+    let reward = if dense {
+        RewardType::Dense
+    } else {
+        RewardType::Sparse
+    };
+    PandaEnv::new(task, reward, ControlMode::EndEffector)
+}
+
+/// The training configuration for `algo` with the command line's changes.
+fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConfig> {
+    let mut cfg = TrainConfig::for_algo(algo);
+    cfg.steps = steps;
+    cfg.seed = seed;
+    cfg.eval_every = k.eval_every;
+    cfg.eval_episodes = k.eval_episodes;
+    cfg.checkpoint_every = k.checkpoint_every;
+    cfg.td3.hidden = k.hidden.clone();
+    cfg.normalize_obs = k.normalize_obs;
+    if let Some(v) = k.her {
+        cfg.her = v;
+    }
+    if let Some(v) = k.gamma {
+        cfg.td3.gamma = v;
+    }
+    let r = &mut cfg.rlingua;
+    if let Some(v) = k.mix {
+        r.mixing = v;
+    }
+    if let Some(v) = k.llm_critics {
+        r.llm_for_critics = v;
+    }
+    if let Some(v) = k.normalize_q {
+        r.normalize_q = v;
+    }
+    if let Some(v) = k.warm_start {
+        r.warm_start_episodes = v;
+    }
+    if let Some(v) = k.warm_start_updates {
+        r.warm_start_updates = v;
+    }
+    if let Some(v) = k.p_llm {
+        r.p_llm = v;
+    }
+    if let Some(v) = k.anneal {
+        r.anneal = v;
+    }
+    if let Some(v) = k.imitation {
+        r.imitation = v;
+    }
+    if algo == Algo::Rlingua
+        && (k.llm_critics.is_some() || k.normalize_q.is_some() || k.warm_start.is_some())
+    {
+        bail!("--llm-critics, --normalize-q and --warm-start are rlingua-plus switches; rlingua is the paper's algorithm");
+    }
+    cfg.validate()
+        .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;
+    Ok(cfg)
+}
+
+/// Check and compile a controller for `task`; diagnostics go to stderr.
+fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher> {
+    let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
+    let program = super::checked_program(path, &schema)?;
+    let c = Controller::compile(&program, &schema)?;
+    Ok(ControllerTeacher::new(task, c))
+}
+
+pub fn train(a: &TrainArgs) -> Result<ExitCode> {
+    set_threads(a.knobs.threads)?;
+    let task = task_of(&a.env)?;
+    let algo: Algo = a.algo.into();
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let ckpt = a.out.join(CHECKPOINT);
+    let mut env = make_env(task, a.dense);
+    let (mut trainer, controller_file) = if a.resume {
+        let mut t = Trainer::load(&ckpt)
+            .with_context(|| format!("resuming from {} (no run to resume?)", ckpt.display()))?;
+        if t.env_name() != task.env_name() || t.config().algo != algo {
+            bail!(
+                "{} holds a {} run on {}, not {} on {}",
+                a.out.display(),
+                t.config().algo.name(),
+                t.env_name(),
+                algo.name(),
+                task.env_name()
+            );
+        }
+        t.set_steps(a.steps.max(t.env_steps()));
+        let copy = a.out.join(CONTROLLER_COPY);
+        let file = a
+            .controller
+            .clone()
+            .or_else(|| copy.exists().then_some(copy));
+        (t, file)
+    } else {
+        if ckpt.exists() {
+            bail!(
+                "{} already holds a run; pass --resume to continue it or choose another --out",
+                a.out.display()
+            );
+        }
+        let cfg = config(algo, a.steps, a.seed, &a.knobs)?;
+        (Trainer::new(cfg, &env)?, a.controller.clone())
+    };
+    let mut teacher = match (algo.guided(), &controller_file) {
+        (true, None) => bail!(
+            "--algo {} learns from a controller; give --controller FILE",
+            algo.name()
+        ),
+        (true, Some(f)) => Some(teacher(task, f)?),
+        (false, Some(_)) => {
+            eprintln!("note: td3 does not use the controller; ignoring --controller");
+            None
+        }
+        (false, None) => None,
+    };
+    if !a.resume {
+        write_meta(&a.out, task, algo, a.dense, trainer.config())?;
+        if let (Some(_), Some(f)) = (&teacher, &controller_file) {
+            std::fs::copy(f, a.out.join(CONTROLLER_COPY))
+                .with_context(|| format!("copying {} into the run", f.display()))?;
+        }
+    }
+    let stopped = run_one(&mut trainer, &mut env, teacher.as_mut(), &a.out, true)?;
+    let last = trainer.history().last().cloned();
+    if let Some(p) = last {
+        println!(
+            "{} {} seed {}: {} steps, eval success {:.2} (mean return {:.2}, length {:.1}), training success {:.2}",
+            algo.name(),
+            task.env_name(),
+            trainer.config().seed,
+            trainer.env_steps(),
+            p.success,
+            p.mean_return,
+            p.mean_length,
+            p.train_success
+        );
+        let c = trainer.counters();
+        if algo.guided() {
+            println!(
+                "controller: {} steps, {} errors (fell back to the actor){}; p_llm now {:.4}",
+                c.controller_steps,
+                c.controller_errors,
+                trainer
+                    .last_controller_error()
+                    .map(|e| format!(", last: {e}"))
+                    .unwrap_or_default(),
+                trainer.p_llm()
+            );
+        }
+        if c.env_failures > 0 {
+            println!(
+                "{} episodes ended early: the physics diverged",
+                c.env_failures
+            );
+        }
+    }
+    println!(
+        "wrote {}/{{{CHECKPOINT}, metrics.csv, curve.png}}",
+        a.out.display()
+    );
+    if stopped == Stopped::Interrupted {
+        println!(
+            "interrupted at step {}; continue with: lingo train --env {} --algo {} --out {} --steps {} --resume",
+            trainer.env_steps(),
+            task.env_name(),
+            algo.name(),
+            a.out.display(),
+            trainer.config().steps
+        );
+        return Ok(ExitCode::from(130));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_meta(out: &Path, task: Task, algo: Algo, dense: bool, cfg: &TrainConfig) -> Result<()> {
+    let meta = RunMeta {
+        env: task.env_name().into(),
+        algo: algo.name().into(),
+        dense,
+        config: Some(cfg.clone()),
+    };
+    std::fs::write(out.join(META), toml::to_string(&meta)?).context("writing run.toml")?;
+    Ok(())
+}
+
+/// Train `t` to its step budget with a progress bar, saving checkpoints,
+/// metrics and the curve into `out`.
+fn run_one(
+    t: &mut Trainer,
+    env: &mut PandaEnv,
+    teacher: Option<&mut ControllerTeacher>,
+    out: &Path,
+    verbose: bool,
+) -> Result<Stopped> {
+    install_ctrl_c();
+    let ckpt = out.join(CHECKPOINT);
+    let bar = ProgressBar::new(t.config().steps);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} steps {per_sec} {msg} [{elapsed}<{eta}]",
+        )
+        .expect("a valid template"),
+    );
+    bar.set_position(t.env_steps());
+    let mut failure = None;
+    let mut reported_errors = t.counters().controller_errors;
+    let mut eval_success = t.history().last().map_or(0.0, |p| p.success);
+    let teacher = teacher.map(|c| c as &mut dyn Teacher);
+    let stopped = t.run(env, teacher, &mut |t, event| {
+        match event {
+            Event::Episode => {
+                bar.set_position(t.env_steps());
+                let s = t.last_update();
+                let c = t.counters();
+                if c.controller_errors > reported_errors && reported_errors == 0 {
+                    if let Some(e) = t.last_controller_error() {
+                        bar.suspend(|| eprintln!("controller failed ({e}); the actor acts instead, failures are counted"));
+                    }
+                }
+                reported_errors = c.controller_errors;
+                bar.set_message(format!(
+                    "eval {eval_success:.2} train {:.2} critic {:.3} Q {:.2} p_llm {:.3}",
+                    t.recent_success(),
+                    s.critic_loss,
+                    s.mean_q,
+                    t.p_llm()
+                ));
+            }
+            Event::Eval(p) => {
+                eval_success = p.success;
+                if verbose {
+                    bar.suspend(|| {
+                        eprintln!(
+                            "step {:>7}: eval success {:.2}, training {:.2}, Q {:.2}, imitation {:.4}",
+                            p.step, p.success, p.train_success, p.mean_q, p.imitation_loss
+                        )
+                    });
+                }
+                if let Err(e) = write_metrics(out, t.history()) {
+                    failure.get_or_insert(e);
+                }
+            }
+            Event::Checkpoint => {
+                if let Err(e) = t.save(&ckpt) {
+                    failure.get_or_insert(e.into());
+                    return ControlFlow::Break(());
+                }
+            }
+        }
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let stopped = stopped?;
+    t.save(&ckpt)?;
+    write_metrics(out, t.history())?;
+    draw_curve(&out.join("curve.png"), t)?;
+    Ok(stopped)
+}
+
+const COLUMNS: &str = "step,success,mean_return,mean_length,train_success,p_llm,critic_loss,actor_loss,imitation_loss,mean_q,rl_transitions,llm_transitions,controller_steps,controller_errors,env_failures,updates";
+
+fn write_metrics(out: &Path, history: &[EvalPoint]) -> Result<()> {
+    let mut text = String::from(COLUMNS);
+    text.push('\n');
+    for p in history {
+        let c = p.counters;
+        text.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            p.step,
+            p.success,
+            p.mean_return,
+            p.mean_length,
+            p.train_success,
+            p.p_llm,
+            p.critic_loss,
+            p.actor_loss,
+            p.imitation_loss,
+            p.mean_q,
+            p.rl_transitions,
+            p.llm_transitions,
+            c.controller_steps,
+            c.controller_errors,
+            c.env_failures,
+            c.updates
+        ));
+    }
+    let path = out.join("metrics.csv");
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, &path).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
+    let h = t.history();
+    let series = |name: &str, f: fn(&EvalPoint) -> f64| {
+        (
+            name.to_string(),
+            h.iter().map(|p| (p.step as f64, f(p))).collect::<Vec<_>>(),
+        )
+    };
+    let panels = [
+        Panel {
+            title: "success".into(),
+            series: vec![
+                series("evaluation", |p| p.success),
+                series("training (last 100 episodes)", |p| p.train_success),
+                series("p_llm", |p| p.p_llm),
+            ],
+        },
+        Panel {
+            title: "mean Q1 on training batches".into(),
+            series: vec![series("Q1", |p| p.mean_q)],
+        },
+        Panel {
+            title: "losses".into(),
+            series: vec![
+                series("critic", |p| p.critic_loss),
+                series("imitation", |p| p.imitation_loss),
+            ],
+        },
+    ];
+    let title = format!(
+        "lingo train: {} on {}, seed {}",
+        t.config().algo.name(),
+        t.env_name(),
+        t.config().seed
+    );
+    draw_time_series(path, &title, "environment steps", &panels)?;
+    Ok(())
+}
+
+pub fn eval(checkpoint: &Path, episodes: usize) -> Result<ExitCode> {
+    let mut t = Trainer::load(checkpoint)?;
+    let task = task_of(t.env_name())?;
+    let dense = checkpoint
+        .parent()
+        .map(|d| d.join(META))
+        .and_then(|m| std::fs::read_to_string(m).ok())
+        .and_then(|s| toml::from_str::<RunMeta>(&s).ok())
+        .is_some_and(|m| m.dense);
+    let mut env = make_env(task, dense);
+    let r = t.evaluate(&mut env, episodes);
+    println!(
+        "{} actor ({} after {} steps) on {}: success {:.2} over {episodes} episodes, mean return {:.2}, mean length {:.1}",
+        t.config().algo.name(),
+        checkpoint.display(),
+        t.env_steps(),
+        task.env_name(),
+        r.success,
+        r.mean_return,
+        r.mean_length
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One run's (step, evaluation success) points.
+type Curve = Vec<(u64, f64)>;
+
+/// `lingo experiment sample-efficiency`.
+pub struct Experiment<'a> {
+    pub env: &'a str,
+    pub controller: &'a Path,
+    pub seeds: u64,
+    pub steps: u64,
+    pub algos: &'a [AlgoArg],
+    pub out: &'a Path,
+    pub knobs: &'a TrainKnobs,
+}
+
+pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
+    set_threads(x.knobs.threads)?;
+    let task = task_of(x.env)?;
+    std::fs::create_dir_all(x.out).with_context(|| format!("creating {}", x.out.display()))?;
+    let mut env = make_env(task, false);
+    let mut controller = teacher(task, x.controller)?;
+    let controller_alone = evaluate_with(&mut env, x.knobs.eval_episodes * 2, &mut controller);
+    eprintln!(
+        "controller alone: success {:.2} over {} episodes",
+        controller_alone.success,
+        x.knobs.eval_episodes * 2
+    );
+    let mut curves: Vec<(String, Vec<Curve>)> = Vec::new();
+    for &algo in x.algos {
+        let algo: Algo = algo.into();
+        let mut runs = Vec::new();
+        for seed in 0..x.seeds {
+            let dir: PathBuf = x.out.join(format!("{}-seed{seed}", algo.name()));
+            std::fs::create_dir_all(&dir)?;
+            let ckpt = dir.join(CHECKPOINT);
+            // A finished or interrupted run is picked up where it stopped.
+            let mut t = if ckpt.exists() {
+                let mut t = Trainer::load(&ckpt)?;
+                t.set_steps(x.steps.max(t.env_steps()));
+                t
+            } else {
+                let cfg = config(algo, x.steps, seed, x.knobs)?;
+                write_meta(&dir, task, algo, false, &cfg)?;
+                Trainer::new(cfg, &env)?
+            };
+            eprintln!("{} seed {seed} → {}", algo.name(), dir.display());
+            let guided = algo.guided().then_some(&mut controller);
+            if run_one(&mut t, &mut env, guided, &dir, false)? == Stopped::Interrupted {
+                println!("interrupted; run the same command again to continue");
+                return Ok(ExitCode::from(130));
+            }
+            runs.push(t.history().iter().map(|p| (p.step, p.success)).collect());
+        }
+        curves.push((algo.name().to_string(), runs));
+    }
+    let table = summary_table(&curves, controller_alone.success, x);
+    std::fs::write(x.out.join("table.md"), &table)?;
+    print!("{table}");
+    let bands: Vec<Band> = curves
+        .iter()
+        .map(|(name, runs)| Band {
+            name: name.clone(),
+            points: aligned(runs)
+                .into_iter()
+                .map(|(s, v)| (s as f64, mean(&v), min(&v), max(&v)))
+                .collect(),
+        })
+        .chain(std::iter::once(Band {
+            name: "controller alone".into(),
+            points: [0.0, x.steps as f64]
+                .iter()
+                .map(|&s| {
+                    (
+                        s,
+                        controller_alone.success,
+                        controller_alone.success,
+                        controller_alone.success,
+                    )
+                })
+                .collect(),
+        }))
+        .collect();
+    draw_bands(
+        &x.out.join("sample_efficiency.png"),
+        &format!(
+            "{}: evaluation success, mean and range over {} seeds",
+            task.env_name(),
+            x.seeds
+        ),
+        "environment steps",
+        &bands,
+    )?;
+    println!(
+        "wrote {}/{{table.md, sample_efficiency.png}} and one directory per run",
+        x.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Evaluation points by step mark, each with one value per run (runs
+/// evaluate at the first episode boundary past each mark, so steps are
+/// rounded down to the mark).
+fn aligned(runs: &[Curve]) -> Vec<(u64, Vec<f64>)> {
+    let Some(first) = runs.first() else {
+        return Vec::new();
+    };
+    first
+        .iter()
+        .enumerate()
+        .map(|(i, &(step, _))| {
+            let values = runs.iter().filter_map(|r| r.get(i).map(|p| p.1)).collect();
+            (step, values)
+        })
+        .collect()
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn min(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn summary_table(curves: &[(String, Vec<Curve>)], controller: f64, x: &Experiment) -> String {
+    let mut s = format!(
+        "{} — mean evaluation success over {} seeds ({} episodes each; min–max in brackets); controller alone {:.2}\n\n",
+        x.env, x.seeds, x.knobs.eval_episodes, controller
+    );
+    let Some((_, runs)) = curves.first() else {
+        return s;
+    };
+    let steps: Vec<u64> = aligned(runs).iter().map(|p| p.0).collect();
+    s.push_str("| algorithm |");
+    for st in &steps {
+        s.push_str(&format!(" {}k |", st / 1000));
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---:|".repeat(steps.len()));
+    s.push('\n');
+    for (name, runs) in curves {
+        s.push_str(&format!("| {name} |"));
+        for (_, v) in aligned(runs) {
+            s.push_str(&format!(
+                " {:.2} [{:.2}–{:.2}] |",
+                mean(&v),
+                min(&v),
+                max(&v)
+            ));
+        }
+        s.push('\n');
+    }
+    s
+}

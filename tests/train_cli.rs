@@ -1,0 +1,213 @@
+//! `lingo train`, `lingo eval` and `lingo experiment` as a user runs
+//! them: files written, resume, refusal to overwrite, Ctrl-C.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn lingo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lingo"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn example(name: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/controllers")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn run_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lingo-train-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+const SMALL: &[&str] = &[
+    "--hidden",
+    "32,32",
+    "--eval-every",
+    "100",
+    "--eval-episodes",
+    "2",
+    "--threads",
+    "1",
+];
+
+fn metrics_rows(dir: &Path) -> Vec<String> {
+    std::fs::read_to_string(dir.join("metrics.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(String::from)
+        .collect()
+}
+
+#[test]
+fn train_writes_the_run_resumes_it_and_eval_reads_it() {
+    let dir = run_dir("resume");
+    let out = dir.display().to_string();
+    let controller = example("reach.rhai");
+    let mut args = vec![
+        "train",
+        "--env",
+        "PandaReach",
+        "--algo",
+        "rlingua",
+        "--controller",
+        &controller,
+        "--steps",
+        "150",
+        "--out",
+        &out,
+    ];
+    args.extend(SMALL);
+    let first = lingo(&args);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    for f in [
+        "checkpoint.ckpt",
+        "metrics.csv",
+        "curve.png",
+        "run.toml",
+        "controller.rhai",
+    ] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    let stdout = String::from_utf8_lossy(&first.stdout);
+    assert!(stdout.contains("rlingua PandaReach seed 0"), "{stdout}");
+    assert!(stdout.contains("controller:"), "{stdout}");
+    let rows = metrics_rows(&dir);
+    assert_eq!(
+        rows.len(),
+        3,
+        "evaluations at 0, ~100 and the end: {rows:?}"
+    );
+
+    // The same command again refuses to overwrite the run.
+    let again = lingo(&args);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--resume"));
+
+    // --resume continues it (the controller comes from the run's copy).
+    let resume = lingo(&[
+        "train",
+        "--env",
+        "PandaReach",
+        "--algo",
+        "rlingua",
+        "--steps",
+        "250",
+        "--out",
+        &out,
+        "--resume",
+    ]);
+    assert!(
+        resume.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resume.stderr)
+    );
+    let resumed = metrics_rows(&dir);
+    assert_eq!(&resumed[..2], &rows[..2], "earlier evaluations are kept");
+    assert!(resumed.last().unwrap().starts_with("25"), "{resumed:?}");
+
+    let ckpt = dir.join("checkpoint.ckpt").display().to_string();
+    let eval = lingo(&["eval", "--checkpoint", &ckpt, "--episodes", "3"]);
+    assert!(
+        eval.status.success(),
+        "{}",
+        String::from_utf8_lossy(&eval.stderr)
+    );
+    assert!(String::from_utf8_lossy(&eval.stdout).contains("over 3 episodes"));
+}
+
+#[test]
+fn rlingua_without_a_controller_and_a_bad_controller_are_refused() {
+    let dir = run_dir("refuse");
+    let out = dir.display().to_string();
+    let none = lingo(&[
+        "train",
+        "--env",
+        "PandaPush",
+        "--algo",
+        "rlingua",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("--controller"));
+    let bad = dir.join("bad.rhai");
+    std::fs::write(
+        &bad,
+        "fn controller(gripper_position) { gripper_position + speed }",
+    )
+    .unwrap();
+    let bad = bad.display().to_string();
+    let wrong = lingo(&[
+        "train",
+        "--env",
+        "PandaPush",
+        "--algo",
+        "rlingua",
+        "--controller",
+        &bad,
+        "--out",
+        &out,
+    ]);
+    assert_eq!(wrong.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&wrong.stderr);
+    assert!(err.contains("does not check against panda-push"), "{err}");
+    assert!(!dir.join("checkpoint.ckpt").exists());
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_saves_a_checkpoint_that_resumes() {
+    let dir = run_dir("interrupt");
+    let out = dir.display().to_string();
+    let mut args = vec![
+        "train",
+        "--env",
+        "PandaReach",
+        "--steps",
+        "100000",
+        "--out",
+        &out,
+    ];
+    args.extend(SMALL);
+    let child = Command::new(env!("CARGO_BIN_EXE_lingo"))
+        .args(&args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the second evaluation, so training is under way.
+    let start = Instant::now();
+    while !dir.join("metrics.csv").exists() || metrics_rows(&dir).len() < 2 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(130));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("interrupted at step"), "{stdout}");
+    assert!(stdout.contains("--resume"), "{stdout}");
+    let ckpt = dir.join("checkpoint.ckpt").display().to_string();
+    let eval = lingo(&["eval", "--checkpoint", &ckpt, "--episodes", "1"]);
+    assert!(
+        eval.status.success(),
+        "{}",
+        String::from_utf8_lossy(&eval.stderr)
+    );
+}
