@@ -12,6 +12,8 @@
 //! - [`runtime`] — what a host embeds: compile against a schema, bind
 //!   inputs, call each step; the reference interpreter.
 //! - [`envs`] — robots and their schemas.
+//! - [`mpc`] — reward terms and predictive sampling on MuJoCo (Language
+//!   to Rewards).
 //! - [`rl`] — TD3 and RLingua: reinforcement learning guided by a
 //!   compiled lingo controller, on the Panda tasks.
 //! - [`llm`] — prompts, a Chat Completions client, recorded transcripts

@@ -34,7 +34,7 @@ fn hand_written_controllers_solve_their_tasks() {
         (Task::Reach, "reach.rhai", 0.95),
         (Task::PickAndPlace, "pick_and_place.rhai", 0.9),
         (Task::Push, "push.rhai", 0.9),
-        (Task::Stack, "stack.rhai", 0.25),
+        (Task::Stack, "stack.rhai", 0.8),
         (Task::Slide, "slide.rhai", 0.45),
     ] {
         let rate = success_rate(task, file, 20);

@@ -11,9 +11,10 @@ fn carry(gripper_position, gripper_finger_distance, cube, target) {
         let goal = if away > 0.01 { [target.x, target.y, max(target.z, 0.12)] } else { target };
         out.xyz = clip(goal - cube, -0.05, 0.05);
         out[3] = -0.05;
-    } else if horizontal > 0.02 && gripper_finger_distance < 0.07 && gripper_position.z < 0.1 {
-        // let go of anything, then rise before travelling (rising with
-        // the fingers still closed would lift the cube just placed)
+    } else if horizontal > 0.02 && gripper_position.z < 0.065 {
+        // let go of anything, then rise straight up before travelling
+        // (rising with the fingers still closed would lift the cube just
+        // placed; moving sideways this low would drag it along)
         let up = if gripper_finger_distance < 0.06 { 0.0 } else { 0.05 };
         out.xyz = [0.0, 0.0, up];
         out[3] = 0.05;
