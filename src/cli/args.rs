@@ -305,6 +305,10 @@ pub struct TrainKnobs {
     /// rlingua-plus: divide −Q by the batch's mean |Q| (TD3+BC).
     #[arg(long)]
     pub normalize_q: Option<bool>,
+    /// rlingua-plus: imitate only where the critic rates the controller's
+    /// action above the actor's (Q-filter).
+    #[arg(long)]
+    pub q_filter: Option<bool>,
     /// rlingua-plus: controller episodes for the behaviour-cloning warm
     /// start (0: none).
     #[arg(long)]

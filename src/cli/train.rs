@@ -100,6 +100,9 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
     if let Some(v) = k.normalize_q {
         r.normalize_q = v;
     }
+    if let Some(v) = k.q_filter {
+        r.q_filter = v;
+    }
     if let Some(v) = k.warm_start {
         r.warm_start_episodes = v;
     }
@@ -116,9 +119,12 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
         r.imitation = v;
     }
     if algo == Algo::Rlingua
-        && (k.llm_critics.is_some() || k.normalize_q.is_some() || k.warm_start.is_some())
+        && (k.llm_critics.is_some()
+            || k.normalize_q.is_some()
+            || k.q_filter.is_some()
+            || k.warm_start.is_some())
     {
-        bail!("--llm-critics, --normalize-q and --warm-start are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter and --warm-start are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;

@@ -61,6 +61,9 @@ pub struct RlinguaConfig {
     pub llm_for_critics: bool,
     /// Divide the −Q term by the batch's mean |Q| (TD3+BC's normalisation).
     pub normalize_q: bool,
+    /// Imitate only where the critic rates the controller's action above
+    /// the actor's (Nair et al. 2018's Q-filter).
+    pub q_filter: bool,
     /// Behaviour-cloning warm start: controller episodes rolled out before
     /// learning (counted as environment steps), 0 for none.
     pub warm_start_episodes: usize,
@@ -78,6 +81,7 @@ impl RlinguaConfig {
             mixing: Mixing::Step,
             llm_for_critics: false,
             normalize_q: false,
+            q_filter: false,
             warm_start_episodes: 0,
             warm_start_updates: 0,
         }
@@ -89,8 +93,9 @@ impl RlinguaConfig {
             mixing: Mixing::Episode,
             llm_for_critics: true,
             normalize_q: true,
-            warm_start_episodes: 20,
-            warm_start_updates: 2000,
+            q_filter: true,
+            warm_start_episodes: 50,
+            warm_start_updates: 5000,
             ..Self::paper()
         }
     }

@@ -54,6 +54,9 @@ pub struct Imitation<'a> {
     pub batch: &'a Batch,
     /// λ_IM.
     pub weight: f32,
+    /// Imitate only where Q1 rates the controller's action above the
+    /// actor's.
+    pub q_filter: bool,
 }
 
 /// What one update measured.
@@ -108,6 +111,8 @@ pub struct Td3 {
     pub normalize_q: bool,
     #[serde(skip)]
     work: Work,
+    #[serde(skip)]
+    halves: [Work; 2],
 }
 
 /// Rows of `a` (width `da`) and `b` (width `db`) side by side.
@@ -150,6 +155,7 @@ impl Td3 {
             updates: 0,
             normalize_q: false,
             work: Work::default(),
+            halves: Default::default(),
         }
     }
 
@@ -252,56 +258,90 @@ impl Td3 {
     fn train_actor(&mut self, batch: &Batch, imitation: Option<Imitation>) -> (f32, Option<f32>) {
         let n = batch.n;
         let (od, ad) = (self.obs_dim, self.act_dim);
-        let w = &mut self.work;
-        w.grads.clear();
-        w.grads.resize(self.actor.params().len(), 0.0);
-
-        // −Q1(s, π(s)), backpropagated through the critic into the actor.
-        let a = self.actor.forward(&batch.obs, n, &mut w.tape).to_vec();
-        let critic = &mut self.critics[0];
-        concat_rows(&batch.obs, od, &a, ad, &mut w.x);
-        let q = critic.net.forward(&w.x, n, &mut w.tape2);
-        let mean_q = q.iter().sum::<f32>() / n as f32;
+        // −Q1(s, π(s)), backpropagated through the critic into the actor,
+        // in two fixed halves of the batch on two threads (the sums are
+        // taken in a fixed order, so the result does not depend on the
+        // thread count).
+        let (actor, critic) = (&self.actor, &self.critics[0].net);
+        let cut = n / 2;
+        let [h0, h1] = &mut self.halves;
+        let forward = |w: &mut Work, lo: usize, hi: usize| {
+            let obs = &batch.obs[lo * od..hi * od];
+            let a = actor.forward(obs, hi - lo, &mut w.tape).to_vec();
+            concat_rows(obs, od, &a, ad, &mut w.x);
+            let q = critic.forward(&w.x, hi - lo, &mut w.tape2);
+            (
+                q.iter().sum::<f32>(),
+                q.iter().map(|v| v.abs()).sum::<f32>(),
+            )
+        };
+        let (q0, q1) = rayon::join(|| forward(h0, 0, cut), || forward(h1, cut, n));
+        let mean_q = (q0.0 + q1.0) / n as f32;
         let scale = if self.normalize_q {
-            let mean_abs = q.iter().map(|v| v.abs()).sum::<f32>() / n as f32;
-            1.0 / mean_abs.max(1e-6)
+            1.0 / ((q0.1 + q1.1) / n as f32).max(1e-6)
         } else {
             1.0
         };
-        w.dy.clear();
-        w.dy.resize(n, -scale / n as f32);
-        critic
-            .net
-            .backward(&mut w.tape2, &w.dy, None, Some(&mut w.dx));
-        let da: Vec<f32> =
-            w.dx.chunks_exact(od + ad)
-                .flat_map(|r| r[od..].iter().copied())
-                .collect();
-        self.actor
-            .backward(&mut w.tape, &da, Some(&mut w.grads), None);
+        let n_params = actor.params().len();
+        let backward = |w: &mut Work, rows: usize| {
+            w.dy.clear();
+            w.dy.resize(rows, -scale / n as f32);
+            critic.backward(&mut w.tape2, &w.dy, None, Some(&mut w.dx));
+            w.y.clear();
+            for r in w.dx.chunks_exact(od + ad) {
+                w.y.extend_from_slice(&r[od..]);
+            }
+            w.grads.clear();
+            w.grads.resize(n_params, 0.0);
+            actor.backward(&mut w.tape, &w.y, Some(&mut w.grads), None);
+        };
+        rayon::join(|| backward(h0, cut), || backward(h1, n - cut));
+        let w = &mut self.work;
+        w.grads.clear();
+        w.grads
+            .extend(h0.grads.iter().zip(&h1.grads).map(|(a, b)| a + b));
         let actor_loss = -mean_q * scale;
 
         // λ_IM · mean ‖π(s) − a_LLM‖² on the controller's transitions.
         let imitation_loss = imitation
             .filter(|im| im.batch.n > 0)
-            .map(|im| self.imitation_grads(im.batch, im.weight));
+            .map(|im| self.imitation_grads(im.batch, im.weight, im.q_filter));
         self.actor_opt
             .step(self.actor.params_mut(), &self.work.grads);
         (actor_loss, imitation_loss)
     }
 
     /// Add `weight ·` ∂(mean ‖π(s) − a‖²) to the actor gradient buffer;
-    /// returns the loss (unweighted).
-    fn imitation_grads(&mut self, batch: &Batch, weight: f32) -> f32 {
+    /// returns the loss (unweighted). With `filter`, only rows where the
+    /// critic rates the controller's action above the actor's count (the
+    /// Q-filter of Nair et al. 2018), so the actor may outgrow its teacher.
+    fn imitation_grads(&mut self, batch: &Batch, weight: f32, filter: bool) -> f32 {
         let n = batch.n;
+        let (od, ad) = (self.obs_dim, self.act_dim);
         let w = &mut self.work;
-        let pi = self.actor.forward(&batch.obs, n, &mut w.tape);
+        let pi = self.actor.forward(&batch.obs, n, &mut w.tape).to_vec();
+        let keep: Vec<bool> = if filter {
+            let critic = &self.critics[0].net;
+            concat_rows(&batch.obs, od, &batch.act, ad, &mut w.x);
+            let q_demo = critic.forward(&w.x, n, &mut w.tape2).to_vec();
+            concat_rows(&batch.obs, od, &pi, ad, &mut w.x);
+            let q_pi = critic.forward(&w.x, n, &mut w.tape2);
+            q_demo.iter().zip(q_pi).map(|(d, p)| d > p).collect()
+        } else {
+            vec![true; n]
+        };
         let mut loss = 0.0;
         w.dy.clear();
-        for (p, a) in pi.iter().zip(&batch.act) {
-            let e = p - a;
-            loss += e * e;
-            w.dy.push(2.0 * weight * e / n as f32);
+        for (row, (p, a)) in pi
+            .chunks_exact(ad)
+            .zip(batch.act.chunks_exact(ad))
+            .enumerate()
+        {
+            for (p, a) in p.iter().zip(a) {
+                let e = if keep[row] { p - a } else { 0.0 };
+                loss += e * e;
+                w.dy.push(2.0 * weight * e / n as f32);
+            }
         }
         self.actor
             .backward(&mut w.tape, &w.dy, Some(&mut w.grads), None);
@@ -313,7 +353,7 @@ impl Td3 {
     pub fn clone_step(&mut self, batch: &Batch) -> f32 {
         self.work.grads.clear();
         self.work.grads.resize(self.actor.params().len(), 0.0);
-        let loss = self.imitation_grads(batch, 1.0);
+        let loss = self.imitation_grads(batch, 1.0, false);
         self.actor_opt
             .step(self.actor.params_mut(), &self.work.grads);
         self.actor_target = self.actor.clone();

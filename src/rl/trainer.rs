@@ -502,6 +502,7 @@ impl Trainer {
         let imitation = imitate.then_some(Imitation {
             batch: &s.imitation,
             weight: r.imitation,
+            q_filter: plus && r.q_filter,
         });
         let stats = self.agent.update(batch, imitation, &mut self.rng);
         if !stats.critic_loss.is_finite() || stats.actor_loss.is_some_and(|l| !l.is_finite()) {
