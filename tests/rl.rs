@@ -120,6 +120,7 @@ fn the_imitation_term_pulls_the_actor_to_the_controller() {
     let mut cfg = small(Algo::RlinguaPlus, 0);
     cfg.rlingua.warm_start_episodes = 30;
     cfg.rlingua.warm_start_updates = 1500;
+    cfg.rlingua.warm_start_critic_updates = 0;
     cfg.eval_episodes = 20;
     let mut t = Trainer::new(cfg, &env).unwrap();
     let mut teacher = toward;
@@ -145,6 +146,7 @@ fn resuming_a_checkpoint_gives_the_same_run() {
         let mut cfg = small(Algo::RlinguaPlus, 1200);
         cfg.rlingua.warm_start_episodes = 2;
         cfg.rlingua.warm_start_updates = 20;
+        cfg.rlingua.warm_start_critic_updates = 20;
         cfg.normalize_obs = true;
         cfg.eval_every = 300;
         cfg.checkpoint_every = 500;

@@ -316,6 +316,9 @@ pub struct TrainKnobs {
     /// rlingua-plus: actor updates of the warm start.
     #[arg(long)]
     pub warm_start_updates: Option<usize>,
+    /// rlingua-plus: critic-only updates after the warm start's cloning.
+    #[arg(long)]
+    pub warm_start_critic_updates: Option<usize>,
     /// Initial probability of the controller acting.
     #[arg(long)]
     pub p_llm: Option<f64>,

@@ -109,6 +109,9 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
     if let Some(v) = k.warm_start_updates {
         r.warm_start_updates = v;
     }
+    if let Some(v) = k.warm_start_critic_updates {
+        r.warm_start_critic_updates = v;
+    }
     if let Some(v) = k.p_llm {
         r.p_llm = v;
     }

@@ -69,6 +69,8 @@ pub struct RlinguaConfig {
     pub warm_start_episodes: usize,
     /// Actor updates on those rollouts.
     pub warm_start_updates: usize,
+    /// Then critic-only updates on them, before the actor follows Q.
+    pub warm_start_critic_updates: usize,
 }
 
 impl RlinguaConfig {
@@ -84,6 +86,7 @@ impl RlinguaConfig {
             q_filter: false,
             warm_start_episodes: 0,
             warm_start_updates: 0,
+            warm_start_critic_updates: 0,
         }
     }
 
@@ -96,6 +99,9 @@ impl RlinguaConfig {
             q_filter: true,
             warm_start_episodes: 50,
             warm_start_updates: 5000,
+            // Off: 5000 critic-only updates did not help on Push in 10k
+            // steps (BENCHMARKS.md).
+            warm_start_critic_updates: 0,
             ..Self::paper()
         }
     }

@@ -208,6 +208,33 @@ impl Td3 {
         rng: &mut impl Rng,
     ) -> UpdateStats {
         self.updates += 1;
+        let mut stats = self.train_critics(batch, rng);
+        if self.updates % self.cfg.policy_delay == 0 {
+            let (actor_loss, imitation_loss) = self.train_actor(batch, imitation);
+            stats.actor_loss = Some(actor_loss);
+            stats.imitation_loss = imitation_loss;
+            let tau = self.cfg.tau;
+            for c in &mut self.critics {
+                c.net.polyak_into(&mut c.target, tau);
+            }
+            self.actor.polyak_into(&mut self.actor_target, tau);
+        }
+        stats
+    }
+
+    /// The critics' half of an update (and their targets' averaging),
+    /// leaving the actor alone: a warm-up that makes Q meaningful before
+    /// the actor follows it.
+    pub fn critic_step(&mut self, batch: &Batch, rng: &mut impl Rng) -> UpdateStats {
+        let stats = self.train_critics(batch, rng);
+        let tau = self.cfg.tau;
+        for c in &mut self.critics {
+            c.net.polyak_into(&mut c.target, tau);
+        }
+        stats
+    }
+
+    fn train_critics(&mut self, batch: &Batch, rng: &mut impl Rng) -> UpdateStats {
         let n = batch.n;
         let (od, ad) = (self.obs_dim, self.act_dim);
         let cfg = &self.cfg;
@@ -236,23 +263,11 @@ impl Td3 {
         concat_rows(&batch.obs, od, &batch.act, ad, &mut w.x);
         let x = &w.x;
         let (l0, l1) = rayon::join(|| c0.train(x, n, &target), || c1.train(x, n, &target));
-        let mut stats = UpdateStats {
+        UpdateStats {
             critic_loss: l0.0 + l1.0,
             mean_q: l0.1,
             ..UpdateStats::default()
-        };
-
-        if self.updates % cfg.policy_delay == 0 {
-            let (actor_loss, imitation_loss) = self.train_actor(batch, imitation);
-            stats.actor_loss = Some(actor_loss);
-            stats.imitation_loss = imitation_loss;
-            let tau = self.cfg.tau;
-            for c in &mut self.critics {
-                c.net.polyak_into(&mut c.target, tau);
-            }
-            self.actor.polyak_into(&mut self.actor_target, tau);
         }
-        stats
     }
 
     fn train_actor(&mut self, batch: &Batch, imitation: Option<Imitation>) -> (f32, Option<f32>) {

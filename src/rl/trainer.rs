@@ -339,6 +339,27 @@ impl Trainer {
                 return Err(RlError::Diverged(self.env_steps));
             }
         }
+        // Then the critics alone on the same data, so the actor's first
+        // −Q gradients point somewhere sensible.
+        let her = self.cfg.her.then(|| {
+            (
+                &*env as &dyn GoalReward,
+                1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64),
+            )
+        });
+        for _ in 0..self.cfg.rlingua.warm_start_critic_updates {
+            let batch = &mut self.scratch.batch;
+            batch.clear();
+            self.llm.sample_into(b, &mut self.rng, her, batch);
+            if let Some(n) = &self.norm {
+                n.apply(&mut batch.obs);
+                n.apply(&mut batch.next_obs);
+            }
+            let stats = self.agent.critic_step(batch, &mut self.rng);
+            if !stats.critic_loss.is_finite() {
+                return Err(RlError::Diverged(self.env_steps));
+            }
+        }
         Ok(())
     }
 
