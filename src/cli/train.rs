@@ -575,9 +575,13 @@ fn summary_table(curves: &[(String, Vec<Curve>)], controller: f64, x: &Experimen
         return s;
     };
     let steps: Vec<u64> = aligned(runs).iter().map(|p| p.0).collect();
-    s.push_str("| algorithm |");
-    for st in &steps {
-        s.push_str(&format!(" {}k |", st / 1000));
+    // Columns are evaluation marks: the start (after any warm start),
+    // then every eval-every steps (each run evaluates at the first episode
+    // boundary past the mark).
+    s.push_str("| algorithm | start |");
+    for i in 1..steps.len() {
+        let mark = i as u64 * x.knobs.eval_every;
+        s.push_str(&format!(" {}k |", mark as f64 / 1000.0));
     }
     s.push_str("\n|---|");
     s.push_str(&"---:|".repeat(steps.len()));

@@ -54,7 +54,10 @@ impl Trainer {
         })?;
         postcard::from_bytes(body).map_err(|e| RlError::Format {
             path: name,
-            why: format!("damaged or incompatible: {e}"),
+            why: format!(
+                "damaged, or written by a lingo whose training state differs from this one's ({e}); \
+                 checkpoints are read only by the version that wrote them"
+            ),
         })
     }
 }
