@@ -176,13 +176,14 @@ pub fn run() -> Result<ExitCode> {
         }
     }
     failures += panda_episodes()?;
+    guided_learning()?;
     failures += planned_motions()?;
     failures += llm_pipelines()?;
     if failures > 0 {
         bail!("{failures} example(s) failed");
     }
     println!(
-        "\nall {} examples, the Panda episodes, the planned motions and the LLM pipelines ran; see `lingo run --help`, `lingo mpc --help`, `lingo check --help` and `lingo generate --help`",
+        "\nall {} examples, the Panda episodes, the guided learner, the planned motions and the LLM pipelines ran; see `lingo run --help`, `lingo train --help`, `lingo mpc --help`, `lingo check --help` and `lingo generate --help`",
         CONTROLLERS.len() + REWARDS.len()
     );
     Ok(ExitCode::SUCCESS)
@@ -288,6 +289,47 @@ fn panda_episodes() -> Result<usize> {
         );
     }
     Ok(failures)
+}
+
+/// A few hundred steps of RLingua-plus on PandaReach with the bundled
+/// Reach controller as teacher (small networks, so it takes seconds).
+fn guided_learning() -> Result<()> {
+    use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
+    use lingo::envs::panda::task::Task;
+    use lingo::rl::config::{Algo, TrainConfig};
+    use lingo::rl::teacher::ControllerTeacher;
+    use lingo::rl::Trainer;
+    let schema = lingo::envs::schema("panda-reach").expect("bundled");
+    let src = CONTROLLERS
+        .iter()
+        .find(|c| c.1 == "panda-reach")
+        .expect("a bundled Reach controller")
+        .2;
+    let mut teacher = ControllerTeacher::new(Task::Reach, Controller::compile(src, &schema)?);
+    let mut env = PandaEnv::new(Task::Reach, RewardType::Sparse, ControlMode::EndEffector);
+    let mut cfg = TrainConfig::for_algo(Algo::RlinguaPlus);
+    cfg.td3.hidden = vec![64, 64];
+    cfg.td3.batch_size = 64;
+    cfg.rlingua.warm_start_episodes = 10;
+    cfg.rlingua.warm_start_updates = 300;
+    cfg.steps = 300;
+    cfg.eval_every = 1000;
+    cfg.eval_episodes = 10;
+    cfg.checkpoint_every = 0;
+    let mut t = Trainer::new(cfg, &env)?;
+    t.run(&mut env, Some(&mut teacher), &mut |_, _| {
+        std::ops::ControlFlow::Continue(())
+    })?;
+    let h = t.history();
+    let (first, last) = (&h[0], &h[h.len() - 1]);
+    println!(
+        "\nRLingua-plus on PandaReach, the Reach controller as teacher (`lingo train`):\n  actor success {:.1} after cloning the controller, {:.1} after {} steps of TD3 with imitation; the controller acted {} steps",
+        first.success,
+        last.success,
+        last.step,
+        last.counters.controller_steps
+    );
+    Ok(())
 }
 
 /// Two reward programs on the MuJoCo robots, planned by predictive

@@ -292,8 +292,11 @@ impl Td3 {
         };
         let (q0, q1) = rayon::join(|| forward(h0, 0, cut), || forward(h1, cut, n));
         let mean_q = (q0.0 + q1.0) / n as f32;
+        // The floor of 1 (a reward unit) matters: an untrained critic's
+        // |Q| is near 0, and dividing by it multiplies the −Q gradient by
+        // 10–100, which wipes out a behaviour-cloned actor in a few updates.
         let scale = if self.normalize_q {
-            1.0 / ((q0.1 + q1.1) / n as f32).max(1e-6)
+            1.0 / ((q0.1 + q1.1) / n as f32).max(1.0)
         } else {
             1.0
         };
