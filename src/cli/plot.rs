@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use anyhow::{anyhow, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// One episode's paths: gripper, objects, goal points.
@@ -151,23 +152,10 @@ pub fn draw_time_series(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
                 .map_err(|e| anyhow!("{e}"))?;
         }
         for (i, (name, pts)) in panel.series.iter().enumerate() {
-            let colour = Palette99::pick(i);
-            let s = chart
-                .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
-                .map_err(|e| anyhow!("{e}"))?;
-            if labelled {
-                s.label(name.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
-                });
-            }
+            draw_line(&mut chart, i, name, pts.iter().copied(), labelled)?;
         }
         if labelled {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| anyhow!("{e}"))?;
+            draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
         }
     }
     root.present()
@@ -217,28 +205,47 @@ pub fn draw_bands(path: &Path, title: &str, x_desc: &str, bands: &[Band]) -> Res
                 colour.mix(0.2).filled(),
             )))
             .map_err(|e| anyhow!("{e}"))?;
-        let s = chart
-            .draw_series(LineSeries::new(
-                band.points.iter().map(|p| (p.0, p.1)),
-                colour.stroke_width(2),
-            ))
-            .map_err(|e| anyhow!("{e}"))?;
-        if labelled {
-            s.label(band.name.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
-            });
-        }
+        let mean = band.points.iter().map(|p| (p.0, p.1));
+        draw_line(&mut chart, i, &band.name, mean, labelled)?;
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| anyhow!("{e}"))?;
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     }
     root.present()
         .map_err(|e| anyhow!("writing {}: {e}", path.display()))?;
     Ok(labelled)
+}
+
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Series `index`'s line in its palette colour, with a legend entry when
+/// the plot has labels.
+fn draw_line(
+    chart: &mut Chart,
+    index: usize,
+    name: &str,
+    points: impl Iterator<Item = (f64, f64)>,
+    labelled: bool,
+) -> Result<()> {
+    let colour = Palette99::pick(index);
+    let series = chart
+        .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+        .map_err(|e| anyhow!("{e}"))?;
+    if labelled {
+        series.label(name).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+        });
+    }
+    Ok(())
+}
+
+fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| anyhow!("{e}"))
 }
