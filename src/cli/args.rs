@@ -306,14 +306,14 @@ pub struct TrainKnobs {
     #[arg(long)]
     pub normalize_q: Option<bool>,
     /// rlingua-plus: imitate only where the critic rates the controller's
-    /// action above the actor's (Q-filter).
+    /// action above the actor's (Q-filter; default off).
     #[arg(long)]
     pub q_filter: Option<bool>,
     /// rlingua-plus: controller episodes for the behaviour-cloning warm
-    /// start (0: none).
+    /// start (default 200; 0: none).
     #[arg(long)]
     pub warm_start: Option<usize>,
-    /// rlingua-plus: actor updates of the warm start.
+    /// rlingua-plus: actor updates of the warm start (default 20000).
     #[arg(long)]
     pub warm_start_updates: Option<usize>,
     /// rlingua-plus: critic-only updates after the warm start's cloning.
@@ -325,7 +325,8 @@ pub struct TrainKnobs {
     /// p_LLM's decay per step.
     #[arg(long)]
     pub anneal: Option<f64>,
-    /// λ_IM, the imitation weight.
+    /// λ_IM, the imitation weight (default: 1 for rlingua, 10 for
+    /// rlingua-plus).
     #[arg(long)]
     pub imitation: Option<f32>,
     /// Discount (default: 0.99 for td3, 0.975 for rlingua).

@@ -90,15 +90,29 @@ impl RlinguaConfig {
         }
     }
 
-    /// RLingua-plus with every extension on.
+    /// RLingua-plus: the extensions that helped on PandaPush and
+    /// PandaPickAndPlace (BENCHMARKS.md has the ablations).
+    ///
+    /// - A strong imitation term (λ_IM 10 against a −Q term normalised to
+    ///   about 1): near the cloned policy the imitation gradient is small,
+    ///   so with λ_IM 1 the untrained critic's gradients pulled the actor
+    ///   off its demonstrations and success halved within 5k steps.
+    /// - A long warm start (200 controller episodes, 20,000 cloning
+    ///   updates): with 50 episodes and 5,000 updates the cloned actor
+    ///   reached about half the controller's success, with these nearly
+    ///   all of it on Push.
+    /// - No Q-filter by default: filtering by an untrained critic drops
+    ///   about half the imitation rows at random early on, which cost
+    ///   0.2 of success by 10k steps.
     pub fn plus() -> Self {
         RlinguaConfig {
+            imitation: 10.0,
             mixing: Mixing::Episode,
             llm_for_critics: true,
             normalize_q: true,
-            q_filter: true,
-            warm_start_episodes: 50,
-            warm_start_updates: 5000,
+            q_filter: false,
+            warm_start_episodes: 200,
+            warm_start_updates: 20_000,
             // Off: 5000 critic-only updates did not help on Push in 10k
             // steps (BENCHMARKS.md).
             warm_start_critic_updates: 0,
