@@ -500,7 +500,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         .iter()
         .map(|(name, runs)| Band {
             name: name.clone(),
-            points: aligned(runs)
+            points: aligned(runs, x.knobs.eval_every)
                 .into_iter()
                 .map(|(s, v)| (s as f64, mean(&v), min(&v), max(&v)))
                 .collect(),
@@ -537,21 +537,37 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Evaluation points by step mark, each with one value per run (runs
-/// evaluate at the first episode boundary past each mark, so steps are
-/// rounded down to the mark).
-fn aligned(runs: &[Curve]) -> Vec<(u64, Vec<f64>)> {
-    let Some(first) = runs.first() else {
+/// A table column: its step and one success rate per run.
+type Column = (u64, Vec<f64>);
+
+/// Evaluation points by column: the start (each run's first evaluation,
+/// after any warm start), then one per mark k·`every`, holding each run's
+/// first evaluation at or past the mark. A warm start that ends past a
+/// mark makes its first evaluation both the start and that mark's, so runs
+/// whose warm starts end either side of a mark still line up.
+fn aligned(runs: &[Curve], every: u64) -> Vec<Column> {
+    let every = every.max(1);
+    let Some(first_steps) = runs
+        .iter()
+        .map(|r| r.first().map(|p| p.0))
+        .collect::<Option<Vec<u64>>>()
+    else {
         return Vec::new();
     };
-    first
-        .iter()
-        .enumerate()
-        .map(|(i, &(step, _))| {
-            let values = runs.iter().filter_map(|r| r.get(i).map(|p| p.1)).collect();
-            (step, values)
-        })
-        .collect()
+    let start = first_steps.iter().copied().min().unwrap_or(0);
+    let mut columns = vec![(start, runs.iter().map(|r| r[0].1).collect::<Vec<f64>>())];
+    let mut marks: std::collections::BTreeMap<u64, Vec<f64>> = Default::default();
+    for run in runs {
+        let mut seen = std::collections::BTreeSet::new();
+        for &(step, success) in run {
+            let mark = step / every * every;
+            if mark > 0 && seen.insert(mark) {
+                marks.entry(mark).or_default().push(success);
+            }
+        }
+    }
+    columns.extend(marks);
+    columns
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -571,32 +587,57 @@ fn summary_table(curves: &[(String, Vec<Curve>)], controller: f64, x: &Experimen
         "{} — mean evaluation success over {} seeds ({} episodes each; min–max in brackets); controller alone {:.2}\n\n",
         x.env, x.seeds, x.knobs.eval_episodes, controller
     );
-    let Some((_, runs)) = curves.first() else {
-        return s;
-    };
-    let steps: Vec<u64> = aligned(runs).iter().map(|p| p.0).collect();
-    // Columns are evaluation marks: the start (after any warm start),
-    // then every eval-every steps (each run evaluates at the first episode
-    // boundary past the mark).
+    let per_algo: Vec<(&str, Vec<Column>)> = curves
+        .iter()
+        .map(|(name, runs)| (name.as_str(), aligned(runs, x.knobs.eval_every)))
+        .collect();
+    // Columns: the start (after any warm start), then every mark any
+    // algorithm reached; an algorithm that stopped earlier shows "–".
+    let marks: std::collections::BTreeSet<u64> = per_algo
+        .iter()
+        .flat_map(|(_, cols)| cols.iter().skip(1).map(|c| c.0))
+        .collect();
     s.push_str("| algorithm | start |");
-    for i in 1..steps.len() {
-        let mark = i as u64 * x.knobs.eval_every;
-        s.push_str(&format!(" {}k |", mark as f64 / 1000.0));
+    for mark in &marks {
+        s.push_str(&format!(" {}k |", *mark as f64 / 1000.0));
     }
     s.push_str("\n|---|");
-    s.push_str(&"---:|".repeat(steps.len()));
+    s.push_str(&"---:|".repeat(marks.len() + 1));
     s.push('\n');
-    for (name, runs) in curves {
+    let cell = |v: &[f64]| format!(" {:.2} [{:.2}–{:.2}] |", mean(v), min(v), max(v));
+    for (name, cols) in &per_algo {
         s.push_str(&format!("| {name} |"));
-        for (_, v) in aligned(runs) {
-            s.push_str(&format!(
-                " {:.2} [{:.2}–{:.2}] |",
-                mean(&v),
-                min(&v),
-                max(&v)
-            ));
+        if let Some((_, v)) = cols.first() {
+            s.push_str(&cell(v));
+        }
+        for mark in &marks {
+            match cols.iter().skip(1).find(|c| c.0 == *mark) {
+                Some((_, v)) => s.push_str(&cell(v)),
+                None => s.push_str(" – |"),
+            }
         }
         s.push('\n');
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::aligned;
+
+    #[test]
+    fn runs_line_up_by_mark_whichever_side_of_it_their_warm_start_ends() {
+        // One warm start ended past the 5k mark, the other just before it.
+        let past = vec![(5263, 0.6), (10043, 0.7)];
+        let before = vec![(4494, 0.5), (5014, 0.6), (10040, 0.8)];
+        let cols = aligned(&[past, before], 5000);
+        assert_eq!(
+            cols,
+            [
+                (4494, vec![0.6, 0.5]),
+                (5000, vec![0.6, 0.6]),
+                (10000, vec![0.7, 0.8])
+            ]
+        );
+    }
 }
