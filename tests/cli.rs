@@ -180,3 +180,47 @@ fn demo_runs_offline() {
         "{text}"
     );
 }
+
+#[test]
+fn mpc_writes_its_results_and_a_contact_sheet_or_says_why_not() {
+    let reward = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/rewards/quadruped_face_sunset.rhai")
+        .display()
+        .to_string();
+    let planner = scratch("quick-planner.toml", "samples = 8\n");
+    let out = std::env::temp_dir().join(format!("lingo-cli-mpc-{}", std::process::id()));
+    let out_s = out.display().to_string();
+    let run = |video: &str, path: &str| {
+        Command::new(env!("CARGO_BIN_EXE_lingo"))
+            .args(["mpc", "--robot", "quadruped", "--reward", &reward])
+            .args(["--seconds", "0.1", "--planner", planner.to_str().unwrap()])
+            .args(["--out", &out_s, "--video", video, "--frames", "2"])
+            .env("PATH", path)
+            .output()
+            .expect("runs")
+    };
+    let sheet = out.join("sheet.png");
+    let ok = run(
+        sheet.to_str().unwrap(),
+        &std::env::var("PATH").unwrap_or_default(),
+    );
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("2 frames"));
+    let png = std::fs::read(&sheet).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+
+    // No ffmpeg on PATH: the run's own files are still written, and the
+    // error says what is missing.
+    std::fs::remove_dir_all(&out).unwrap();
+    let no_ffmpeg = run(out.join("run.mp4").to_str().unwrap(), "/nonexistent");
+    assert_eq!(no_ffmpeg.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&no_ffmpeg.stderr);
+    assert!(stderr.contains("needs ffmpeg on PATH"), "{stderr}");
+    assert!(out.join("trajectory.csv").is_file());
+    std::fs::remove_dir_all(&out).ok();
+}

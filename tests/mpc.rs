@@ -199,3 +199,60 @@ fn every_task_has_a_checked_example_program() {
         assert!(!spec.plans.is_empty(), "{path} plans nothing");
     }
 }
+
+#[test]
+fn frames_of_a_run_come_from_the_robot_camera() {
+    use lingo::mpc::video::{self, VideoSettings};
+    let p = plans(RobotKind::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
+    let robot = RobotKind::Quadruped.robot();
+    let (traj, _) = run_programs(
+        robot.as_ref(),
+        &p,
+        None,
+        &quick(RobotKind::Quadruped),
+        0,
+        |_| {},
+    )
+    .unwrap();
+    let picks = video::evenly_spaced(&traj, 3);
+    let last = traj.rows.len() - 1;
+    assert!(
+        picks.len() == 3 && picks[0] == 0 && picks[2] == last,
+        "{picks:?}"
+    );
+    assert_eq!(video::at_rate(&traj, 25.0).len(), 5, "0.2 s at 25 fps");
+
+    let size = VideoSettings {
+        width: 160,
+        height: 120,
+    };
+    let frames = video::render(robot.as_ref(), &traj, &picks, size).unwrap();
+    assert_eq!(frames.pixels.len(), 3);
+    for f in &frames.pixels {
+        assert_eq!(f.len(), 160 * 120 * 3);
+        // The tracked torso and legs (dark grey) stand out from the light
+        // floor in the middle of the picture.
+        let dark = f
+            .chunks_exact(3)
+            .enumerate()
+            .filter(|(i, _)| (40..80).contains(&(i / 160)) && (40..120).contains(&(i % 160)))
+            .filter(|(_, px)| px.iter().all(|&c| c < 110))
+            .count();
+        assert!(dark > 100, "only {dark} robot-coloured pixels mid-frame");
+    }
+
+    let dir = std::env::temp_dir().join(format!("lingo-video-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sheet = dir.join("sheet.png");
+    video::write_contact_sheet(&frames, 2, &sheet).unwrap();
+    let written = image::open(&sheet).unwrap();
+    assert_eq!((written.width(), written.height()), (320, 240));
+    std::fs::remove_dir_all(&dir).ok();
+
+    let too_big = VideoSettings {
+        width: 4000,
+        height: 3000,
+    };
+    let err = video::render(robot.as_ref(), &traj, &picks, too_big).unwrap_err();
+    assert!(err.to_string().contains("offscreen buffer"), "{err}");
+}

@@ -150,6 +150,17 @@ pub enum Command {
         /// Directory for trajectory.csv and plot.png.
         #[arg(long, default_value = "runs/mpc")]
         out: PathBuf,
+        /// Render the run offscreen: a .png path gets a contact sheet of
+        /// frames evenly spread over the run, a .mp4 path a video (needs
+        /// ffmpeg on PATH).
+        #[arg(long, value_name = "FILE")]
+        video: Option<PathBuf>,
+        /// Frames on the contact sheet.
+        #[arg(long, default_value_t = 12)]
+        frames: usize,
+        /// Frames per simulated second of an MP4.
+        #[arg(long, default_value_t = 25.0)]
+        fps: f64,
         /// List the tasks and exit.
         #[arg(long)]
         list_tasks: bool,

@@ -88,6 +88,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             task,
             planner,
             out,
+            video,
+            frames,
+            fps,
             list_tasks,
         } => {
             if list_tasks {
@@ -101,6 +104,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 task: task.as_deref(),
                 planner: planner.as_deref(),
                 out: &out,
+                video: video.as_deref(),
+                frames,
+                fps,
             })
         }
         Command::Grammar {

@@ -20,6 +20,9 @@ pub struct Args<'a> {
     pub task: Option<&'a str>,
     pub planner: Option<&'a Path>,
     pub out: &'a Path,
+    pub video: Option<&'a Path>,
+    pub frames: usize,
+    pub fps: f64,
 }
 
 pub fn list_tasks() -> Result<ExitCode> {
@@ -150,6 +153,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         println!("final: {}", shown.join(", "));
     }
     println!("wrote {} and {}", csv.display(), png.display());
+    if let Some(path) = a.video {
+        write_video(robot.as_ref(), &traj, path, a.frames, a.fps)?;
+    }
     if let Some(t) = task {
         let v = t.check(&traj);
         println!("task {}: {}", t.name, v.measured);
@@ -159,6 +165,48 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--video`: a contact sheet (.png) or an MP4. The run's results are
+/// already written, so a machine without a renderer loses nothing else.
+fn write_video(
+    robot: &dyn lingo::mpc::MpcRobot,
+    traj: &lingo::mpc::run::Trajectory,
+    path: &Path,
+    frames: usize,
+    fps: f64,
+) -> Result<()> {
+    use lingo::mpc::video;
+    let mp4 = match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => false,
+        Some("mp4") => true,
+        _ => bail!(
+            "--video {}: give a .png (contact sheet) or .mp4 path",
+            path.display()
+        ),
+    };
+    if !(fps.is_finite() && fps > 0.0) {
+        bail!("--fps must be positive");
+    }
+    let picks = if mp4 {
+        video::at_rate(traj, fps)
+    } else {
+        video::evenly_spaced(traj, frames)
+    };
+    let shot = video::render(robot, traj, &picks, video::VideoSettings::default())?;
+    if mp4 {
+        video::write_mp4(&shot, fps, path)?;
+    } else {
+        video::write_contact_sheet(&shot, 4, path)?;
+    }
+    println!(
+        "wrote {} ({} frames from t = {:.2} s to {:.2} s)",
+        path.display(),
+        shot.pixels.len(),
+        shot.times.first().copied().unwrap_or(0.0),
+        shot.times.last().copied().unwrap_or(0.0)
+    );
+    Ok(())
 }
 
 trait Round {

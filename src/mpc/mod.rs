@@ -16,6 +16,8 @@
 //! 4. the receding-horizon loop applies the nominal for one control
 //!    interval to the real simulation, records every term's weighted value,
 //!    and plans again.
+//!
+//! After a run, [`video`] can redraw the recorded trajectory offscreen.
 
 pub mod planner;
 pub mod reward;
@@ -24,10 +26,11 @@ pub mod run;
 pub mod sampling;
 pub mod spline;
 pub mod tasks;
+pub mod video;
 
 pub use planner::{Planner, PlannerSettings};
 pub use reward::{Reward, Term};
-pub use robot::{MpcRobot, RobotKind};
+pub use robot::{CameraView, MpcRobot, RobotKind};
 
 use mujoco_rs::prelude::{MjData, MjModel};
 
@@ -72,4 +75,7 @@ pub enum MpcError {
     /// Bad planner settings.
     #[error("planner settings: {0}")]
     Settings(String),
+    /// Frames could not be rendered or written.
+    #[error("video: {0}")]
+    Video(String),
 }

@@ -57,6 +57,8 @@ pub trait MpcRobot: Sync {
     fn plot_panels(&self) -> Vec<(&'static str, Vec<&'static str>)>;
     /// The recorded quantities at this state, in [`Self::metric_names`] order.
     fn metrics(&self, model: &MjModel, data: &Data, out: &mut Vec<f64>);
+    /// Where `lingo mpc --video` looks from.
+    fn camera(&self) -> CameraView;
     /// Load the model.
     fn load(&self) -> Result<MjModel, MpcError> {
         MjModel::from_xml_string(self.model_xml()).map_err(|e| MpcError::Model {
@@ -64,4 +66,20 @@ pub trait MpcRobot: Sync {
             message: e.to_string(),
         })
     }
+}
+
+/// A viewpoint for rendered frames: MuJoCo's orbiting camera, fixed in
+/// the world or following a body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraView {
+    /// Follow this body (its name); `None` looks at `lookat`.
+    pub track: Option<&'static str>,
+    /// The point looked at (world frame, m) when nothing is tracked.
+    pub lookat: [f64; 3],
+    /// Distance from the point looked at (m).
+    pub distance: f64,
+    /// Azimuth (degrees).
+    pub azimuth: f64,
+    /// Elevation (degrees; negative looks down).
+    pub elevation: f64,
 }

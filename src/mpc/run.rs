@@ -22,6 +22,9 @@ pub struct Row {
     /// Weighted value of each term in [`Trajectory::term_names`]; `None`
     /// where the plan in force has no such term.
     pub terms: Vec<Option<f64>>,
+    /// Joint positions, enough to redraw the instant ([`super::video`]).
+    #[serde(skip)]
+    pub qpos: Vec<f64>,
 }
 
 /// What a run recorded.
@@ -174,6 +177,7 @@ pub fn run_programs(
                 plan: index,
                 metrics: metrics.clone(),
                 terms,
+                qpos: data.qpos().to_vec(),
             });
             progress(data.time());
         }

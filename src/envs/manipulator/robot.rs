@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{JOINTS, OBJECTS};
 use crate::lang::schema::Schema;
-use crate::mpc::{Data, MpcError, MpcRobot, PlannerSettings, Reward};
+use crate::mpc::{CameraView, Data, MpcError, MpcRobot, PlannerSettings, Reward};
 use crate::runtime::Plan;
 
 /// The bundled arm with its five-fingered hand and scene.
@@ -207,6 +207,18 @@ impl MpcRobot for Manipulator {
                 vec!["drawer_fraction", "faucet_fraction"],
             ),
         ]
+    }
+
+    fn camera(&self) -> CameraView {
+        // The table top from the side opposite the arm's base, so the hand,
+        // the objects, the drawer and the faucet are all in view.
+        CameraView {
+            track: None,
+            lookat: [0.45, 0.0, 0.45],
+            distance: 1.9,
+            azimuth: 160.0,
+            elevation: -30.0,
+        }
     }
 
     fn metrics(&self, model: &MjModel, data: &Data, out: &mut Vec<f64>) {

@@ -7,6 +7,10 @@
 <mujoco model="lingo-quadruped">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.002" integrator="implicitfast"/>
+  <!-- For `lingo mpc --video` only: the light's shadow map covers the
+       scene around the robot, at a resolution that keeps the floor clean. -->
+  <statistic extent="2"/>
+  <visual><quality shadowsize="4096"/></visual>
   <size nconmax="100"/>
 
   <default>

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::FEET;
 use crate::lang::schema::Schema;
-use crate::mpc::{Data, MpcError, MpcRobot, PlannerSettings, Reward};
+use crate::mpc::{CameraView, Data, MpcError, MpcRobot, PlannerSettings, Reward};
 use crate::runtime::Plan;
 
 /// The bundled 12-DoF quadruped.
@@ -159,6 +159,18 @@ impl MpcRobot for Quadruped {
                 ],
             ),
         ]
+    }
+
+    fn camera(&self) -> CameraView {
+        // Follows the torso from its front left, a little above: walking,
+        // turning and rearing all stay in view.
+        CameraView {
+            track: Some("torso"),
+            lookat: [0.0; 3],
+            distance: 1.8,
+            azimuth: 135.0,
+            elevation: -20.0,
+        }
     }
 
     fn metrics(&self, model: &MjModel, data: &Data, out: &mut Vec<f64>) {

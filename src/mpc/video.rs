@@ -1,0 +1,259 @@
+//! Pictures of a run: frames redrawn from a recorded [`Trajectory`] by
+//! MuJoCo's own renderer, offscreen, then written as a PNG contact sheet or
+//! an MP4.
+//!
+//! The renderer is mujoco-rs's (cargo feature `video`, on by default): an
+//! EGL context on the first EGL device that gives one — a GPU, or Mesa's
+//! software rasteriser (Debian's `libegl1` and `libegl-mesa0`) on a machine
+//! without one. Frames are drawn after the run from the recorded joint
+//! positions, so rendering never slows the planner down. MP4 goes through
+//! an `ffmpeg` on `PATH`; the contact sheet needs nothing else.
+
+use std::path::Path;
+
+use super::run::Trajectory;
+use super::{MpcError, MpcRobot};
+
+/// Frame size and timing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VideoSettings {
+    /// Frame width in pixels.
+    pub width: usize,
+    /// Frame height in pixels.
+    pub height: usize,
+}
+
+impl Default for VideoSettings {
+    fn default() -> Self {
+        VideoSettings {
+            width: 320,
+            height: 240,
+        }
+    }
+}
+
+/// Rendered frames: RGB, 8 bits per channel, rows top to bottom.
+#[derive(Clone, Debug, Default)]
+pub struct Frames {
+    /// Frame width in pixels.
+    pub width: usize,
+    /// Frame height in pixels.
+    pub height: usize,
+    /// Simulated time of each frame (s).
+    pub times: Vec<f64>,
+    /// Each frame's pixels, `width * height * 3` bytes.
+    pub pixels: Vec<Vec<u8>>,
+}
+
+/// Indices of the rows nearest to `count` instants evenly spread over the
+/// run, first and last row included.
+pub fn evenly_spaced(traj: &Trajectory, count: usize) -> Vec<usize> {
+    let n = traj.rows.len();
+    match (n, count) {
+        (0, _) | (_, 0) => Vec::new(),
+        (_, 1) => vec![n - 1],
+        _ => {
+            let mut picks: Vec<usize> = (0..count)
+                .map(|i| (i as f64 * (n - 1) as f64 / (count - 1) as f64).round() as usize)
+                .collect();
+            picks.dedup();
+            picks
+        }
+    }
+}
+
+/// Indices of the rows at `fps` frames per simulated second, from the
+/// first row on.
+pub fn at_rate(traj: &Trajectory, fps: f64) -> Vec<usize> {
+    let mut picks = Vec::new();
+    let mut next = traj.rows.first().map_or(0.0, |r| r.time);
+    for (i, row) in traj.rows.iter().enumerate() {
+        if row.time + 1e-9 >= next {
+            picks.push(i);
+            next += 1.0 / fps;
+        }
+    }
+    picks
+}
+
+/// Redraw the rows `picks` of `traj` from the robot's camera.
+#[cfg(feature = "video")]
+pub fn render(
+    robot: &dyn MpcRobot,
+    traj: &Trajectory,
+    picks: &[usize],
+    settings: VideoSettings,
+) -> Result<Frames, MpcError> {
+    use mujoco_rs::prelude::{MjData, MjtObjBase, MjvCamera};
+    use mujoco_rs::renderer::{MjRenderer, RendererError};
+
+    let model = robot.load()?;
+    let view = robot.camera();
+    let camera = match view.track {
+        Some(body) => {
+            let id =
+                model
+                    .name_to_id(MjtObjBase::mjOBJ_BODY, body)
+                    .ok_or(MpcError::UnknownName {
+                        robot: robot.name(),
+                        kind: "body",
+                        name: body.to_string(),
+                    })?;
+            MjvCamera::new_tracking(id)
+        }
+        None => MjvCamera::new_free(&model),
+    };
+    let camera = MjvCamera {
+        lookat: if view.track.is_some() {
+            camera.lookat
+        } else {
+            view.lookat
+        },
+        distance: view.distance,
+        azimuth: view.azimuth,
+        elevation: view.elevation,
+        ..camera
+    };
+    let global = &model.vis().global;
+    let (max_w, max_h) = (global.offwidth as usize, global.offheight as usize);
+    if settings.width > max_w || settings.height > max_h {
+        return Err(MpcError::Video(format!(
+            "{}x{} frames are larger than the {} model's offscreen buffer ({max_w}x{max_h})",
+            settings.width,
+            settings.height,
+            robot.name()
+        )));
+    }
+    let mut renderer = MjRenderer::builder()
+        .width(settings.width as u32)
+        .height(settings.height as u32)
+        .camera(camera)
+        .build(&model)
+        .map_err(|e| {
+            MpcError::Video(format!(
+                "no offscreen renderer on this machine ({e}); it needs EGL with a GPU or \
+                 Mesa's software driver (Debian: libegl1 libegl-mesa0)"
+            ))
+        })?;
+    let mut data = MjData::new(&model);
+    let mut frames = Frames {
+        width: settings.width,
+        height: settings.height,
+        ..Frames::default()
+    };
+    for &i in picks {
+        let row = &traj.rows[i];
+        if row.qpos.len() != data.qpos().len() {
+            return Err(MpcError::Video(format!(
+                "row {i} has {} joint positions, the model {}",
+                row.qpos.len(),
+                data.qpos().len()
+            )));
+        }
+        data.qpos_mut().copy_from_slice(&row.qpos);
+        data.forward();
+        let failed = |e: RendererError| MpcError::Video(e.to_string());
+        renderer.sync_data(&mut data).map_err(failed)?;
+        renderer.render().map_err(failed)?;
+        let rgb = renderer
+            .rgb_flat()
+            .ok_or_else(|| MpcError::Video("the renderer kept no RGB buffer".into()))?;
+        frames.times.push(row.time);
+        frames.pixels.push(rgb.to_vec());
+    }
+    Ok(frames)
+}
+
+/// Without the `video` feature there is no renderer; the error says so.
+#[cfg(not(feature = "video"))]
+pub fn render(
+    _robot: &dyn MpcRobot,
+    _traj: &Trajectory,
+    _picks: &[usize],
+    _settings: VideoSettings,
+) -> Result<Frames, MpcError> {
+    Err(MpcError::Video(
+        "this lingo was built without the `video` feature (mujoco-rs's renderer)".into(),
+    ))
+}
+
+/// Lay `frames` out left to right, top to bottom, `columns` to a row, and
+/// write them as one PNG.
+pub fn write_contact_sheet(frames: &Frames, columns: usize, path: &Path) -> Result<(), MpcError> {
+    let (w, h) = (frames.width, frames.height);
+    let n = frames.pixels.len();
+    if n == 0 || w == 0 || h == 0 {
+        return Err(MpcError::Video("no frames to write".into()));
+    }
+    let columns = columns.clamp(1, n);
+    let rows = n.div_ceil(columns);
+    let sheet_w = columns * w;
+    let mut sheet = vec![255u8; sheet_w * rows * h * 3];
+    for (k, frame) in frames.pixels.iter().enumerate() {
+        let (x0, y0) = ((k % columns) * w, (k / columns) * h);
+        for y in 0..h {
+            let src = &frame[y * w * 3..(y + 1) * w * 3];
+            let at = ((y0 + y) * sheet_w + x0) * 3;
+            sheet[at..at + w * 3].copy_from_slice(src);
+        }
+    }
+    image::save_buffer(
+        path,
+        &sheet,
+        sheet_w as u32,
+        (rows * h) as u32,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| MpcError::Video(format!("writing {}: {e}", path.display())))
+}
+
+/// Encode `frames` at `fps` into an MP4 with the `ffmpeg` on `PATH`.
+pub fn write_mp4(frames: &Frames, fps: f64, path: &Path) -> Result<(), MpcError> {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+
+    if frames.pixels.is_empty() {
+        return Err(MpcError::Video("no frames to write".into()));
+    }
+    let spawned = Command::new("ffmpeg")
+        .args([
+            "-loglevel",
+            "error",
+            "-y",
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+        ])
+        .args(["-s", &format!("{}x{}", frames.width, frames.height)])
+        .args(["-r", &format!("{fps}"), "-i", "-"])
+        .args(["-pix_fmt", "yuv420p", "-vcodec", "libx264"])
+        .arg(path)
+        .stdin(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn();
+    let mut child = match spawned {
+        Ok(child) => child,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(MpcError::Video(format!(
+                "writing {} needs ffmpeg on PATH (Debian: ffmpeg); a .png path writes a contact sheet of frames instead",
+                path.display()
+            )))
+        }
+        Err(e) => return Err(MpcError::Video(format!("starting ffmpeg: {e}"))),
+    };
+    let mut stdin = child.stdin.take().expect("piped");
+    let written = frames.pixels.iter().try_for_each(|f| stdin.write_all(f));
+    drop(stdin);
+    let out = child
+        .wait_with_output()
+        .map_err(|e| MpcError::Video(format!("ffmpeg: {e}")))?;
+    if !out.status.success() || written.is_err() {
+        return Err(MpcError::Video(format!(
+            "ffmpeg failed writing {}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        )));
+    }
+    Ok(())
+}
