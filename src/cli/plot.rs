@@ -220,7 +220,7 @@ type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Series `index`'s line in its palette colour, with a legend entry when
-/// the plot has labels.
+/// the plot has labels; non-finite points are left out.
 fn draw_line(
     chart: &mut Chart,
     index: usize,
@@ -229,6 +229,9 @@ fn draw_line(
     labelled: bool,
 ) -> Result<()> {
     let colour = Palette99::pick(index);
+    // A NaN (a training loss before the first update) would drag the line
+    // to the chart's edge.
+    let points = points.filter(|(x, y)| x.is_finite() && y.is_finite());
     let series = chart
         .draw_series(LineSeries::new(points, colour.stroke_width(2)))
         .map_err(|e| anyhow!("{e}"))?;
