@@ -496,6 +496,13 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
     let table = summary_table(&curves, controller_alone.success, x);
     std::fs::write(x.out.join("table.md"), &table)?;
     print!("{table}");
+    // Runs read back from longer experiments may go past `--steps`.
+    let last_step = curves
+        .iter()
+        .flat_map(|(_, runs)| runs.iter().flat_map(|r| r.last().map(|p| p.0)))
+        .max()
+        .unwrap_or(0)
+        .max(x.steps) as f64;
     let bands: Vec<Band> = curves
         .iter()
         .map(|(name, runs)| Band {
@@ -507,7 +514,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         })
         .chain(std::iter::once(Band {
             name: "controller alone".into(),
-            points: [0.0, x.steps as f64]
+            points: [0.0, last_step]
                 .iter()
                 .map(|&s| {
                     (
