@@ -222,5 +222,11 @@ fn mpc_writes_its_results_and_a_contact_sheet_or_says_why_not() {
     let stderr = String::from_utf8_lossy(&no_ffmpeg.stderr);
     assert!(stderr.contains("needs ffmpeg on PATH"), "{stderr}");
     assert!(out.join("trajectory.csv").is_file());
-    std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&out).unwrap();
+
+    // A format it cannot write is refused before any planning.
+    let gif = run(out.join("run.gif").to_str().unwrap(), "/nonexistent");
+    assert_eq!(gif.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&gif.stderr).contains("give a .png"));
+    assert!(!out.join("trajectory.csv").exists());
 }

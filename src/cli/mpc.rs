@@ -53,6 +53,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         },
         None => None,
     };
+    if let Some(path) = a.video {
+        is_mp4(path, a.fps)?;
+    }
     let schema = robot.schema();
     let mut plans: Vec<Plan> = Vec::new();
     for path in a.rewards {
@@ -167,6 +170,22 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Whether `--video` asks for an MP4 (or a contact sheet); checked before
+/// the run, so a typo does not cost the planning time.
+fn is_mp4(path: &Path, fps: f64) -> Result<bool> {
+    if !(fps.is_finite() && fps > 0.0) {
+        bail!("--fps must be positive");
+    }
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("png") => Ok(false),
+        Some("mp4") => Ok(true),
+        _ => bail!(
+            "--video {}: give a .png (contact sheet) or .mp4 path",
+            path.display()
+        ),
+    }
+}
+
 /// `--video`: a contact sheet (.png) or an MP4. The run's results are
 /// already written, so a machine without a renderer loses nothing else.
 fn write_video(
@@ -177,17 +196,7 @@ fn write_video(
     fps: f64,
 ) -> Result<()> {
     use lingo::mpc::video;
-    let mp4 = match path.extension().and_then(|e| e.to_str()) {
-        Some("png") => false,
-        Some("mp4") => true,
-        _ => bail!(
-            "--video {}: give a .png (contact sheet) or .mp4 path",
-            path.display()
-        ),
-    };
-    if !(fps.is_finite() && fps > 0.0) {
-        bail!("--fps must be positive");
-    }
+    let mp4 = is_mp4(path, fps)?;
     let picks = if mp4 {
         video::at_rate(traj, fps)
     } else {
