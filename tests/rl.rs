@@ -256,3 +256,19 @@ fn tempdir() -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+#[test]
+fn clip_q_bounds_the_targets_by_the_envs_rewards_and_discount() {
+    let env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 0);
+    cfg.rlingua.clip_q = true;
+    let gamma = f64::from(cfg.td3.gamma);
+    let t = Trainer::new(cfg.clone(), &env).unwrap();
+    // The point env's rewards lie in [−2, 0].
+    let [lo, hi] = t.agent().q_bounds;
+    assert!((f64::from(lo) + 2.0 / (1.0 - gamma)).abs() < 1e-3, "{lo}");
+    assert_eq!(hi, 0.0);
+    cfg.rlingua.clip_q = false;
+    let t = Trainer::new(cfg, &env).unwrap();
+    assert_eq!(t.agent().q_bounds, [f32::NEG_INFINITY, f32::INFINITY]);
+}

@@ -320,6 +320,18 @@ pub struct TrainKnobs {
     /// action above the actor's (Q-filter; default off).
     #[arg(long)]
     pub q_filter: Option<bool>,
+    /// rlingua-plus: turn the Q-filter on at this environment step
+    /// (implies --q-filter true).
+    #[arg(long, value_name = "STEP")]
+    pub q_filter_from: Option<u64>,
+    /// rlingua-plus: clip the critics' targets to the returns the rewards
+    /// allow ([−1/(1−γ), 0] for sparse rewards).
+    #[arg(long)]
+    pub clip_q: Option<bool>,
+    /// rlingua-plus: scale λ_IM with p_LLM, so the pull toward the
+    /// controller fades as p_LLM decays.
+    #[arg(long)]
+    pub imitation_decay: Option<bool>,
     /// rlingua-plus: controller episodes for the behaviour-cloning warm
     /// start (default 200; 0: none).
     #[arg(long)]

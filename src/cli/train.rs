@@ -103,6 +103,16 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
     if let Some(v) = k.q_filter {
         r.q_filter = v;
     }
+    if let Some(v) = k.q_filter_from {
+        r.q_filter = true;
+        r.q_filter_from = v;
+    }
+    if let Some(v) = k.clip_q {
+        r.clip_q = v;
+    }
+    if let Some(v) = k.imitation_decay {
+        r.imitation_decay = v;
+    }
     if let Some(v) = k.warm_start {
         r.warm_start_episodes = v;
     }
@@ -125,9 +135,12 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
         && (k.llm_critics.is_some()
             || k.normalize_q.is_some()
             || k.q_filter.is_some()
+            || k.q_filter_from.is_some()
+            || k.clip_q.is_some()
+            || k.imitation_decay.is_some()
             || k.warm_start.is_some())
     {
-        bail!("--llm-critics, --normalize-q, --q-filter and --warm-start are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay and --warm-start are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;

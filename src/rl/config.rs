@@ -71,6 +71,17 @@ pub struct RlinguaConfig {
     pub warm_start_updates: usize,
     /// Then critic-only updates on them, before the actor follows Q.
     pub warm_start_critic_updates: usize,
+    /// Clip the critics' targets to the returns the env's rewards allow.
+    #[serde(default)]
+    pub clip_q: bool,
+    /// Scale λ_IM with p_LLM (λ_IM · p_LLM / p_LLM at the start), so the
+    /// controller's pull fades as its share of the behaviour does.
+    #[serde(default)]
+    pub imitation_decay: bool,
+    /// Turn the Q-filter on at this environment step (with `q_filter`;
+    /// 0: from the start), once the critics have something to say.
+    #[serde(default)]
+    pub q_filter_from: u64,
 }
 
 impl RlinguaConfig {
@@ -87,6 +98,9 @@ impl RlinguaConfig {
             warm_start_episodes: 0,
             warm_start_updates: 0,
             warm_start_critic_updates: 0,
+            clip_q: false,
+            imitation_decay: false,
+            q_filter_from: 0,
         }
     }
 

@@ -3,7 +3,7 @@
 //! and by [`PointEnv`](super::point::PointEnv).
 
 use super::replay::GoalReward;
-use crate::envs::panda::env::{EnvError, Observation, PandaEnv, Step};
+use crate::envs::panda::env::{EnvError, Observation, PandaEnv, RewardType, Step};
 use crate::envs::panda::task::Task;
 
 /// A goal-conditioned episodic env with actions in [−1, 1].
@@ -20,6 +20,9 @@ pub trait GoalEnv: GoalReward {
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError>;
     /// A name for logs (`PandaPickAndPlace`).
     fn name(&self) -> String;
+    /// The least and the greatest reward a step can give (bounds of the
+    /// return, for clipping the critics' targets).
+    fn reward_range(&self) -> (f64, f64);
 
     /// Width of the network input.
     fn input_dim(&self) -> usize {
@@ -73,5 +76,14 @@ impl GoalEnv for PandaEnv {
 
     fn name(&self) -> String {
         self.task().env_name().to_string()
+    }
+
+    fn reward_range(&self) -> (f64, f64) {
+        match self.reward_type() {
+            RewardType::Sparse => (-1.0, 0.0),
+            // −distance: unbounded below in principle (an object off the
+            // table), never above 0.
+            RewardType::Dense => (f64::NEG_INFINITY, 0.0),
+        }
     }
 }

@@ -123,4 +123,9 @@ impl GoalEnv for PointEnv {
     fn name(&self) -> String {
         "Point".into()
     }
+
+    fn reward_range(&self) -> (f64, f64) {
+        // Point and goal both lie in [−1, 1].
+        (-2.0, 0.0)
+    }
 }

@@ -109,6 +109,12 @@ pub struct Td3 {
     /// TD3+BC does), so the imitation weight keeps its meaning whatever
     /// the scale of the returns.
     pub normalize_q: bool,
+    /// Bounds the critics' targets are clipped to: the least and the
+    /// greatest return (unbounded by default). With HER's sparse rewards
+    /// a target outside `[−1/(1−γ), 0]` is an extrapolation error, and
+    /// clipping stops it from feeding on itself (Andrychowicz et al.
+    /// 2017 clip the same way).
+    pub q_bounds: [f32; 2],
     #[serde(skip)]
     work: Work,
     #[serde(skip)]
@@ -154,6 +160,7 @@ impl Td3 {
             act_dim,
             updates: 0,
             normalize_q: false,
+            q_bounds: [f32::NEG_INFINITY, f32::INFINITY],
             work: Work::default(),
             halves: Default::default(),
         }
@@ -256,7 +263,10 @@ impl Td3 {
             || c1.target.forward(next_x, n, &mut c1.work.tape).to_vec(),
         );
         let target: Vec<f32> = (0..n)
-            .map(|i| batch.rew[i] + cfg.gamma * (1.0 - batch.done[i]) * q0[i].min(q1[i]))
+            .map(|i| {
+                let t = batch.rew[i] + cfg.gamma * (1.0 - batch.done[i]) * q0[i].min(q1[i]);
+                t.clamp(self.q_bounds[0], self.q_bounds[1])
+            })
             .collect();
 
         // Critics, in parallel: they share nothing but the batch.
@@ -400,5 +410,50 @@ impl Critic {
             .backward(&mut w.tape, &w.dy, Some(&mut w.grads), None);
         self.opt.step(self.net.params_mut(), &w.grads);
         (loss / n as f32, sum_q / n as f32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// One-step episodes that all end with reward −5: the critics' fixed
+    /// point is −5, unless the targets are clipped.
+    fn terminal_batch(n: usize) -> Batch {
+        Batch {
+            n,
+            obs: vec![0.5; n * 2],
+            act: vec![0.0; n],
+            rew: vec![-5.0; n],
+            next_obs: vec![0.5; n * 2],
+            done: vec![1.0; n],
+        }
+    }
+
+    fn trained_q(bounds: Option<[f32; 2]>) -> f32 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let cfg = Td3Config {
+            hidden: vec![16],
+            batch_size: 32,
+            ..Td3Config::default()
+        };
+        let mut agent = Td3::new(cfg, 2, 1, &mut rng);
+        if let Some(b) = bounds {
+            agent.q_bounds = b;
+        }
+        let batch = terminal_batch(32);
+        for _ in 0..1500 {
+            agent.critic_step(&batch, &mut rng);
+        }
+        agent.q1(&[0.5, 0.5], &[0.0])
+    }
+
+    #[test]
+    fn clipped_targets_keep_the_critics_inside_the_bounds() {
+        let free = trained_q(None);
+        let clipped = trained_q(Some([-1.0, 0.0]));
+        assert!((free + 5.0).abs() < 0.5, "unclipped Q {free}");
+        assert!((clipped + 1.0).abs() < 0.2, "clipped Q {clipped}");
     }
 }

@@ -170,6 +170,13 @@ impl Trainer {
         let (od, ad, gd) = (env.input_dim(), env.action_dim(), env.goal_dim());
         let mut agent = Td3::new(cfg.td3.clone(), od, ad, &mut rng);
         agent.normalize_q = cfg.algo == Algo::RlinguaPlus && cfg.rlingua.normalize_q;
+        if cfg.algo == Algo::RlinguaPlus && cfg.rlingua.clip_q {
+            let (lo, hi) = env.reward_range();
+            let horizon = 1.0 / (1.0 - f64::from(cfg.td3.gamma));
+            // A bound of 0 reward stays 0 whatever γ (and 0·∞ is NaN).
+            let bound = |r: f64| if r == 0.0 { 0.0 } else { (r * horizon) as f32 };
+            agent.q_bounds = [bound(lo), bound(hi)];
+        }
         Ok(Trainer {
             env_name: env.name(),
             agent,
@@ -520,10 +527,15 @@ impl Trainer {
                 n.apply(&mut s.imitation.obs);
             }
         }
+        let weight = if plus && r.imitation_decay && r.p_llm > 0.0 {
+            r.imitation * (self.p_llm / r.p_llm) as f32
+        } else {
+            r.imitation
+        };
         let imitation = imitate.then_some(Imitation {
             batch: &s.imitation,
-            weight: r.imitation,
-            q_filter: plus && r.q_filter,
+            weight,
+            q_filter: plus && r.q_filter && self.env_steps >= r.q_filter_from,
         });
         let stats = self.agent.update(batch, imitation, &mut self.rng);
         if !stats.critic_loss.is_finite() || stats.actor_loss.is_some_and(|l| !l.is_finite()) {

@@ -261,6 +261,11 @@ impl PandaEnv {
         }
     }
 
+    /// The reward type.
+    pub fn reward_type(&self) -> RewardType {
+        self.reward_type
+    }
+
     fn is_success(&self, achieved: &[f64]) -> bool {
         Task::distance(achieved, &self.goal) < self.task.threshold()
     }
