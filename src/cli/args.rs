@@ -352,6 +352,10 @@ pub struct TrainKnobs {
     /// rlingua-plus).
     #[arg(long)]
     pub imitation: Option<f32>,
+    /// Standard deviation of the Gaussian noise on the actor's actions
+    /// (default 0.1).
+    #[arg(long, value_name = "SIGMA")]
+    pub exploration_noise: Option<f32>,
     /// Discount (default: 0.99 for td3, 0.975 for rlingua).
     #[arg(long)]
     pub gamma: Option<f32>,

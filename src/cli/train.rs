@@ -90,6 +90,9 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
     if let Some(v) = k.gamma {
         cfg.td3.gamma = v;
     }
+    if let Some(v) = k.exploration_noise {
+        cfg.exploration_noise = v;
+    }
     let r = &mut cfg.rlingua;
     if let Some(v) = k.mix {
         r.mixing = v;

@@ -239,8 +239,8 @@ impl TrainConfig {
             (self.eval_every == 0, "eval-every must be positive"),
             (self.buffer_size == 0, "the buffer needs room"),
             (
-                !self.exploration_noise.is_finite(),
-                "exploration noise must be finite",
+                !self.exploration_noise.is_finite() || self.exploration_noise < 0.0,
+                "exploration noise must be finite and ≥ 0",
             ),
         ];
         match problems.iter().find(|(bad, _)| *bad) {
