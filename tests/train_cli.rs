@@ -163,6 +163,27 @@ fn rlingua_without_a_controller_and_a_bad_controller_are_refused() {
     assert_eq!(wrong.status.code(), Some(2));
     let err = String::from_utf8_lossy(&wrong.stderr);
     assert!(err.contains("does not check against panda-push"), "{err}");
+    // rlingua-plus's switches are not the paper's, and settings that make
+    // no run are refused before anything is written.
+    let reach = example("reach.rhai");
+    for (args, says) in [
+        (
+            vec!["--algo", "rlingua", "--clip-q", "true"],
+            "rlingua-plus switches",
+        ),
+        (
+            vec!["--algo", "td3", "--exploration-noise", "-0.1"],
+            "exploration noise must be finite and ≥ 0",
+        ),
+    ] {
+        let mut all = vec!["train", "--env", "PandaReach", "--controller", &reach];
+        all.extend(args);
+        all.extend(["--out", &out]);
+        let refused = lingo(&all);
+        assert_eq!(refused.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&refused.stderr);
+        assert!(err.contains(says), "{err}");
+    }
     assert!(!dir.join("checkpoint.ckpt").exists());
 }
 

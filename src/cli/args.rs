@@ -354,7 +354,7 @@ pub struct TrainKnobs {
     pub imitation: Option<f32>,
     /// Standard deviation of the Gaussian noise on the actor's actions
     /// (default 0.1).
-    #[arg(long, value_name = "SIGMA")]
+    #[arg(long, value_name = "SIGMA", allow_negative_numbers = true)]
     pub exploration_noise: Option<f32>,
     /// Discount (default: 0.99 for td3, 0.975 for rlingua).
     #[arg(long)]
