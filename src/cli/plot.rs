@@ -191,6 +191,7 @@ pub fn draw_bands(path: &Path, title: &str, x_desc: &str, bands: &[Band]) -> Res
         chart
             .configure_mesh()
             .x_desc(x_desc)
+            .x_label_formatter(&|x| format!("{x:.0}"))
             .y_desc("success")
             .draw()
             .map_err(|e| anyhow!("{e}"))?;

@@ -523,9 +523,15 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         .iter()
         .map(|(name, runs)| Band {
             name: name.clone(),
+            // A mark the warm start ran past shares the start's
+            // evaluations: it is drawn at the start, not before it, so the
+            // line never runs backwards.
             points: aligned(runs, x.knobs.eval_every)
                 .into_iter()
-                .map(|(s, v)| (s as f64, mean(&v), min(&v), max(&v)))
+                .scan(0u64, |x, (s, v)| {
+                    *x = s.max(*x);
+                    Some((*x as f64, mean(&v), min(&v), max(&v)))
+                })
                 .collect(),
         })
         .chain(std::iter::once(Band {
