@@ -104,7 +104,8 @@ def _carry(g, w, cube, target):
     if holding:
         away = norm(np.array([target[0] - cube[0], target[1] - cube[1], 0.0]))
         goal = np.array([target[0], target[1], max(target[2], 0.12)]) if away > 0.01 else target
-        out[:3] = clip(goal - cube, -0.05, 0.05)
+        step = 0.05 if away > 0.05 else 0.02
+        out[:3] = clip(goal - cube, -step, step)
         out[3] = -0.05
     elif horizontal > 0.02 and g[2] < 0.065:
         out[:3] = np.array([0.0, 0.0, 0.0 if w < 0.06 else 0.05])

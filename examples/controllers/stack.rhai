@@ -9,7 +9,9 @@ fn carry(gripper_position, gripper_finger_distance, cube, target) {
     if holding {
         let away = norm([target.x - cube.x, target.y - cube.y, 0.0]);
         let goal = if away > 0.01 { [target.x, target.y, max(target.z, 0.12)] } else { target };
-        out.xyz = clip(goal - cube, -0.05, 0.05);
+        // the last 5 cm slowly, so the cube arrives without swinging
+        let step = if away > 0.05 { 0.05 } else { 0.02 };
+        out.xyz = clip(goal - cube, -step, step);
         out[3] = -0.05;
     } else if horizontal > 0.02 && gripper_position.z < 0.065 {
         // let go of anything, then rise straight up before travelling
