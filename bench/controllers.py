@@ -98,27 +98,28 @@ def pick_and_place(i):
 
 def _carry(g, w, cube, target):
     out = np.zeros(4)
+    opening = 0.055 - w
     to_cube = cube - g
     horizontal = norm(np.array([to_cube[0], to_cube[1], 0.0]))
     holding = 0.03 < w < 0.05 and norm(to_cube) < 0.04
     if holding:
         away = norm(np.array([target[0] - cube[0], target[1] - cube[1], 0.0]))
-        goal = np.array([target[0], target[1], max(target[2], 0.12)]) if away > 0.01 else target
+        goal = np.array([target[0], target[1], max(target[2], 0.12)]) if away > 0.015 else target
         step = 0.05 if away > 0.05 else 0.02
         out[:3] = clip(goal - cube, -step, step)
         out[3] = -0.05
     elif horizontal > 0.02 and g[2] < 0.065:
-        out[:3] = np.array([0.0, 0.0, 0.0 if w < 0.06 else 0.05])
-        out[3] = 0.05
+        out[:3] = np.array([0.0, 0.0, 0.0 if w < 0.05 else 0.05])
+        out[3] = opening
     elif horizontal > 0.02:
-        out[:3] = clip(cube + np.array([0.0, 0.0, 0.05]) - g, -0.05, 0.05)
-        out[3] = 0.05
-    elif w < 0.07 and to_cube[2] < -0.01:
+        out[:3] = clip(cube + np.array([0.0, 0.0, 0.09]) - g, -0.05, 0.05)
+        out[3] = opening
+    elif w < 0.05 and to_cube[2] < -0.01:
         out[:3] = clip(np.array([to_cube[0], to_cube[1], 0.0]), -0.05, 0.05)
-        out[3] = 0.05
+        out[3] = opening
     elif to_cube[2] < -0.004:
-        out[:3] = clip(to_cube, -0.05, 0.05)
-        out[3] = 0.05
+        out[:3] = clip(to_cube, -0.02, 0.02)
+        out[3] = opening
     else:
         out[3] = -0.05
     return out
