@@ -173,9 +173,10 @@ impl Trainer {
         if cfg.algo == Algo::RlinguaPlus && cfg.rlingua.clip_q {
             let (lo, hi) = env.reward_range();
             let horizon = 1.0 / (1.0 - f64::from(cfg.td3.gamma));
-            // A bound of 0 reward stays 0 whatever γ (and 0·∞ is NaN).
-            let bound = |r: f64| if r == 0.0 { 0.0 } else { (r * horizon) as f32 };
-            agent.q_bounds = [bound(lo), bound(hi)];
+            // A return is one step's reward (the episode may terminate) up
+            // to the reward forever; 0 stays 0 whatever γ (0·∞ is NaN).
+            let forever = |r: f64| if r == 0.0 { 0.0 } else { r * horizon };
+            agent.q_bounds = [lo.min(forever(lo)) as f32, hi.max(forever(hi)) as f32];
         }
         Ok(Trainer {
             env_name: env.name(),
