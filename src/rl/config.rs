@@ -104,6 +104,21 @@ impl RlinguaConfig {
         }
     }
 
+    /// λ_IM when p_LLM has decayed to `p_llm`: constant, or with
+    /// `imitation_decay` scaled by p_LLM's share of its start.
+    pub fn imitation_weight(&self, p_llm: f64) -> f32 {
+        if self.imitation_decay && self.p_llm > 0.0 {
+            self.imitation * (p_llm / self.p_llm) as f32
+        } else {
+            self.imitation
+        }
+    }
+
+    /// Whether the Q-filter applies at environment step `step`.
+    pub fn q_filter_at(&self, step: u64) -> bool {
+        self.q_filter && step >= self.q_filter_from
+    }
+
     /// RLingua-plus: the extensions that helped on PandaPush and
     /// PandaPickAndPlace (BENCHMARKS.md has the ablations).
     ///
@@ -247,5 +262,29 @@ impl TrainConfig {
             Some((_, why)) => Err((*why).to_string()),
             None => Ok(()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_imitation_weight_fades_with_p_llm_only_when_asked() {
+        let mut r = RlinguaConfig::plus();
+        assert_eq!(r.imitation_weight(0.025), 10.0);
+        r.imitation_decay = true;
+        assert!((r.imitation_weight(0.25) - 10.0).abs() < 1e-6);
+        assert!((r.imitation_weight(0.025) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_q_filter_starts_at_its_step() {
+        let mut r = RlinguaConfig::plus();
+        assert!(!r.q_filter_at(50_000));
+        r.q_filter = true;
+        assert!(r.q_filter_at(0));
+        r.q_filter_from = 10_000;
+        assert!(!r.q_filter_at(9_999) && r.q_filter_at(10_000));
     }
 }

@@ -528,15 +528,14 @@ impl Trainer {
                 n.apply(&mut s.imitation.obs);
             }
         }
-        let weight = if plus && r.imitation_decay && r.p_llm > 0.0 {
-            r.imitation * (self.p_llm / r.p_llm) as f32
-        } else {
-            r.imitation
-        };
         let imitation = imitate.then_some(Imitation {
             batch: &s.imitation,
-            weight,
-            q_filter: plus && r.q_filter && self.env_steps >= r.q_filter_from,
+            weight: if plus {
+                r.imitation_weight(self.p_llm)
+            } else {
+                r.imitation
+            },
+            q_filter: plus && r.q_filter_at(self.env_steps),
         });
         let stats = self.agent.update(batch, imitation, &mut self.rng);
         if !stats.critic_loss.is_finite() || stats.actor_loss.is_some_and(|l| !l.is_finite()) {
