@@ -1,9 +1,11 @@
 //! Physics checks of the rapier Panda scene.
 
+use lingo::envs::panda::env::{ControlMode, EnvError, PandaEnv, RewardType};
 use lingo::envs::panda::ik::{self, IkSettings};
 use lingo::envs::panda::kinematics::grasp_pose;
 use lingo::envs::panda::model::PandaModel;
 use lingo::envs::panda::scene::{ObjectSpec, Scene, Shape, Table, SUBSTEPS};
+use lingo::envs::panda::task::Task;
 use nalgebra::Vector3;
 
 const TABLE: Table = Table {
@@ -175,4 +177,49 @@ fn the_puck_slides_and_the_cube_does_not() {
     eprintln!("0.5 s after a 0.5 m/s push: puck {puck_v:.3} m/s, cube {cube_v:.3} m/s");
     assert!(puck_v > 0.35, "the puck keeps sliding: {puck_v}");
     assert!(cube_v < 0.01, "the cube stops: {cube_v}");
+}
+
+/// A xorshift stream in [-1, 1): the test must not depend on a crate's
+/// random number generator changing between versions.
+struct Noise(u64);
+
+impl Noise {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+#[test]
+fn pressing_the_hand_into_the_object_and_the_table_never_diverges() {
+    // Every other step heads for the object at full speed and presses
+    // down; the steps between are random. With a point-mass hand (no
+    // rotational inertia on joint 7) this stream blew the wrist up in
+    // episodes 186 and 210.
+    let mut env = PandaEnv::new(
+        Task::PickAndPlace,
+        RewardType::Sparse,
+        ControlMode::EndEffector,
+    );
+    let mut noise = Noise(12345);
+    for episode in 0..220u64 {
+        let (mut obs, _) = env.reset(Some(episode));
+        for t in 0..50 {
+            let mut a: Vec<f64> = (0..env.action_dim()).map(|_| noise.next()).collect();
+            if t % 2 == 0 {
+                let g = &obs.observation[0..3];
+                a[0] = ((obs.achieved_goal[0] - g[0]) * 20.0).clamp(-1.0, 1.0);
+                a[1] = ((obs.achieved_goal[1] - g[1]) * 20.0).clamp(-1.0, 1.0);
+                a[2] = -1.0;
+            }
+            match env.step(&a) {
+                Ok(step) if step.terminated || step.truncated => break,
+                Ok(step) => obs = step.obs,
+                Err(EnvError::Diverged(k)) => panic!("episode {episode} diverged at step {k}"),
+                Err(e) => panic!("episode {episode}: {e}"),
+            }
+        }
+    }
 }

@@ -197,7 +197,7 @@ impl Scene {
         let h = &m.hand;
         let hand = bodies.insert(
             RigidBodyBuilder::dynamic()
-                .additional_mass(h.mass as f32)
+                .additional_mass_properties(box_mass(h.mass, h.half_extents))
                 .gravity_scale(GRAVITY_SCALE),
         );
         colliders.insert_with_parent(
@@ -229,7 +229,7 @@ impl Scene {
         for (k, side) in [1.0f64, -1.0].iter().enumerate() {
             let finger = bodies.insert(
                 RigidBodyBuilder::dynamic()
-                    .additional_mass(h.finger_mass as f32)
+                    .additional_mass_properties(box_mass(h.finger_mass, fe))
                     .gravity_scale(GRAVITY_SCALE)
                     .ccd_enabled(false),
             );
@@ -487,4 +487,16 @@ impl Scene {
         let v = *b.linvel() + dv.cast::<f32>();
         b.set_linvel(v, true);
     }
+}
+
+/// A body's mass with the inertia of a solid box of these half-extents,
+/// centred on the body's origin.
+///
+/// `additional_mass` alone would leave the inertia at zero (the colliders
+/// have zero density), and a point-mass hand on joint 7 makes the wrist
+/// blow up when the hand is pressed into an object.
+fn box_mass(mass: f64, half: [f64; 3]) -> MassProperties {
+    let [a, b, c] = half.map(|x| x * x);
+    let inertia = vector![b + c, a + c, a + b] * (mass / 3.0);
+    MassProperties::new(Point::origin(), mass as f32, inertia.cast::<f32>())
 }
