@@ -59,17 +59,30 @@ def slide(i):
     flat = np.array([to_target[0], to_target[1], 0.0])
     distance = norm(flat)
     d = normalize(flat)
-    behind = o - d * 0.05
-    offset = behind - g
-    if norm(v) > 0.02 or distance < 0.02:
+    needed = min(float(np.sqrt(2.0 * 0.25 * distance)) + 0.05, 0.9)
+    speed = norm(v)
+    if distance < 0.02 or speed >= needed:
         return np.zeros(3)
-    if norm(np.array([offset[0], offset[1], 0.0])) > 0.01:
-        waypoint = np.array([behind[0], behind[1], o[2] + 0.04])
+    side = 1.0 if d[1] >= 0.0 else -1.0
+    corner = np.array([0.01, 0.012 * side, 0.0])
+    contact = o - d * 0.031 - corner
+    rel = contact - g
+    rel_flat = np.array([rel[0], rel[1], 0.0])
+    along = float(np.dot(rel_flat, d))
+    lateral = rel_flat - d * along
+    height = o[2] - g[2]
+    behind = -0.01 < along < 0.06 and norm(lateral) < 0.004 and height > -0.004
+    if speed > 0.02 and not behind:
+        return np.zeros(3)
+    if behind:
+        push = min(needed * 0.04 + along, 0.03)
+        return d * push + lateral + np.array([0.0, 0.0, height])
+    start = contact - d * 0.02
+    offset = start - g
+    if norm(np.array([offset[0], offset[1], 0.0])) > 0.004:
+        waypoint = np.array([start[0], start[1], o[2] + 0.06])
         return clip(waypoint - g, -0.05, 0.05)
-    if g[2] > o[2] + 0.005:
-        return np.array([0.0, 0.0, -0.02])
-    strike = float(np.clip(distance * 0.15, 0.01, 0.05))
-    return d * strike
+    return np.array([offset[0], offset[1], max(height, -0.02)])
 
 
 def pick_and_place(i):
