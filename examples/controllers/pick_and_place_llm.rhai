@@ -1,7 +1,7 @@
 // PandaPickAndPlace written the way a language model writes it from
 // RLingua's prompt (gripper displacement at most 0.05 m per step; closed
 // below 0.04 m, open above 0.06 m, "proximal" within 0.02 m): four phases
-// and no recovery. It succeeds in about two thirds of the episodes (0.67 over 200), the
+// and no recovery. It succeeds in about two thirds of the episodes (0.63 over 200), the
 // imperfect teacher RLingua is meant to improve on. The careful version
 // is pick_and_place.rhai.
 fn controller(gripper_position, gripper_finger_distance, object_position, target_position) {
