@@ -9,16 +9,9 @@ use std::time::Instant;
 use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::{Task, TASKS};
 
-/// xorshift: uniform actions in [-1, 1] without a dependency.
-struct Noise(u64);
-impl Noise {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+#[path = "../tests/common/noise.rs"]
+mod noise;
+use noise::Noise;
 
 fn run(task: Task, steps: usize, seed: u64) -> f64 {
     let mut env = PandaEnv::new(task, RewardType::Sparse, ControlMode::EndEffector);

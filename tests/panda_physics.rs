@@ -8,6 +8,10 @@ use lingo::envs::panda::scene::{ObjectSpec, Scene, Shape, Table, SUBSTEPS};
 use lingo::envs::panda::task::Task;
 use nalgebra::Vector3;
 
+#[path = "common/noise.rs"]
+mod noise;
+use noise::Noise;
+
 const TABLE: Table = Table {
     length: 1.1,
     centre_x: -0.3,
@@ -177,19 +181,6 @@ fn the_puck_slides_and_the_cube_does_not() {
     eprintln!("0.5 s after a 0.5 m/s push: puck {puck_v:.3} m/s, cube {cube_v:.3} m/s");
     assert!(puck_v > 0.35, "the puck keeps sliding: {puck_v}");
     assert!(cube_v < 0.01, "the cube stops: {cube_v}");
-}
-
-/// A xorshift stream in [-1, 1): the test must not depend on a crate's
-/// random number generator changing between versions.
-struct Noise(u64);
-
-impl Noise {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
 }
 
 #[test]
