@@ -187,8 +187,8 @@ fn the_puck_slides_and_the_cube_does_not() {
 fn pressing_the_hand_into_the_object_and_the_table_never_diverges() {
     // Every other step heads for the object at full speed and presses
     // down; the steps between are random. With a point-mass hand (no
-    // rotational inertia on joint 7) this stream blew the wrist up in
-    // episodes 186 and 210.
+    // rotational inertia on joint 7) this stream blew the wrist up, first
+    // in episode 186.
     let mut env = PandaEnv::new(
         Task::PickAndPlace,
         RewardType::Sparse,
