@@ -2,15 +2,24 @@
 //! preallocated frame. Checked with a counting global allocator.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the test harness's own thread allocates now and then
+    // while it waits for the test, and those are not the controller's.
+    // A const-initialised Cell needs no allocation and no destructor.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.alloc(layout) }
     }
@@ -45,15 +54,11 @@ fn controller_steps_do_not_allocate() {
             *x = (k as f64 * 0.37).sin() * 0.1;
         }
         c.act(&inputs, &mut out).unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         for step in 0..100 {
             inputs.as_mut_slice()[0] = step as f64 * 0.001;
             c.act(&inputs, &mut out).unwrap();
         }
-        assert_eq!(
-            ALLOCATIONS.load(Ordering::Relaxed) - before,
-            0,
-            "{file} allocated"
-        );
+        assert_eq!(allocations() - before, 0, "{file} allocated");
     }
 }
