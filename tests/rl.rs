@@ -120,6 +120,7 @@ fn the_imitation_term_pulls_the_actor_to_the_controller() {
     let mut cfg = small(Algo::RlinguaPlus, 0);
     cfg.rlingua.warm_start_episodes = 30;
     cfg.rlingua.warm_start_updates = 1500;
+    cfg.rlingua.dagger_rounds = 0;
     cfg.rlingua.warm_start_critic_updates = 0;
     cfg.eval_episodes = 20;
     let mut t = Trainer::new(cfg, &env).unwrap();
@@ -139,6 +140,35 @@ fn the_imitation_term_pulls_the_actor_to_the_controller() {
 }
 
 #[test]
+fn dagger_rounds_play_the_clone_and_let_the_controller_label_its_states() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 0);
+    cfg.rlingua.warm_start_episodes = 8;
+    cfg.rlingua.warm_start_updates = 200;
+    cfg.rlingua.dagger_rounds = 2;
+    cfg.rlingua.warm_start_critic_updates = 0;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut labelled = 0;
+    let mut teacher = |obs: &Observation, action: &mut [f64]| {
+        labelled += 1;
+        toward(obs, action)
+    };
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let first = &t.history()[0];
+    // 8 demonstrations, then 2 rounds of 2 episodes (a quarter of 8),
+    // 20 steps each; the rounds' transitions are the actor's.
+    let (demo, dagger) = (8 * 20, 2 * 2 * 20);
+    assert_eq!(t.env_steps(), (demo + dagger) as u64);
+    assert_eq!(first.llm_transitions, demo);
+    assert_eq!(first.rl_transitions, dagger);
+    assert_eq!(first.counters.controller_steps, demo as u64);
+    assert_eq!(t.labelled_states(), dagger);
+    // The controller was asked once per demonstration step and once per
+    // state the clone visited, and the clone, not the controller, acted.
+    assert_eq!(labelled, demo + dagger);
+}
+
+#[test]
 fn resuming_a_checkpoint_gives_the_same_run() {
     let dir = tempdir();
     let path = dir.join("run.ckpt");
@@ -146,6 +176,7 @@ fn resuming_a_checkpoint_gives_the_same_run() {
         let mut cfg = small(Algo::RlinguaPlus, 1200);
         cfg.rlingua.warm_start_episodes = 2;
         cfg.rlingua.warm_start_updates = 20;
+        cfg.rlingua.dagger_rounds = 1;
         cfg.rlingua.warm_start_critic_updates = 20;
         cfg.normalize_obs = true;
         cfg.eval_every = 300;

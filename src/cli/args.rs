@@ -339,7 +339,13 @@ pub struct TrainKnobs {
     /// rlingua-plus: actor updates of the warm start (default 20000).
     #[arg(long)]
     pub warm_start_updates: Option<usize>,
-    /// rlingua-plus: critic-only updates after the warm start's cloning.
+    /// rlingua-plus: DAgger rounds after the warm start's cloning: the
+    /// clone plays a quarter of --warm-start's episodes, the controller
+    /// labels the states it visits, and it is cloned again (default 2; 0: none)
+    #[arg(long)]
+    pub dagger_rounds: Option<usize>,
+    /// rlingua-plus: critic-only updates after the warm start's cloning
+    /// (default 10000; 0: none).
     #[arg(long)]
     pub warm_start_critic_updates: Option<usize>,
     /// Initial probability of the controller acting.

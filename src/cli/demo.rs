@@ -312,6 +312,7 @@ fn guided_learning() -> Result<()> {
     cfg.td3.batch_size = 64;
     cfg.rlingua.warm_start_episodes = 10;
     cfg.rlingua.warm_start_updates = 300;
+    cfg.rlingua.warm_start_critic_updates = 300;
     cfg.steps = 300;
     cfg.eval_every = 1000;
     cfg.eval_episodes = 10;

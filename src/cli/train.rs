@@ -122,6 +122,9 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
     if let Some(v) = k.warm_start_updates {
         r.warm_start_updates = v;
     }
+    if let Some(v) = k.dagger_rounds {
+        r.dagger_rounds = v;
+    }
     if let Some(v) = k.warm_start_critic_updates {
         r.warm_start_critic_updates = v;
     }
@@ -141,9 +144,12 @@ fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConf
             || k.q_filter_from.is_some()
             || k.clip_q.is_some()
             || k.imitation_decay.is_some()
-            || k.warm_start.is_some())
+            || k.warm_start.is_some()
+            || k.warm_start_updates.is_some()
+            || k.dagger_rounds.is_some()
+            || k.warm_start_critic_updates.is_some())
     {
-        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay and --warm-start are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;

@@ -10,7 +10,7 @@ use super::RlError;
 
 /// The first bytes of every checkpoint; the last byte is the format
 /// version.
-const MAGIC: &[u8; 9] = b"LINGO-RL\x01";
+const MAGIC: &[u8; 9] = b"LINGO-RL\x02";
 
 impl Trainer {
     /// Write the whole state to `path` atomically.

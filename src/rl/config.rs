@@ -69,7 +69,16 @@ pub struct RlinguaConfig {
     pub warm_start_episodes: usize,
     /// Actor updates on those rollouts.
     pub warm_start_updates: usize,
-    /// Then critic-only updates on them, before the actor follows Q.
+    /// DAgger rounds after the warm start's cloning (Ross et al. 2011):
+    /// the clone plays, the controller labels the states it visits, the
+    /// clone is trained again on all labels. A clone trained only on the
+    /// controller's own states drifts off them and does worse than the
+    /// controller; labels on the states it drifts to correct that. A lingo
+    /// controller can label any state: the checker admits no state kept
+    /// between calls, so its action is a function of the observation.
+    #[serde(default)]
+    pub dagger_rounds: usize,
+    /// Then critic-only updates, before the actor follows Q.
     pub warm_start_critic_updates: usize,
     /// Clip the critics' targets to the returns the env's rewards allow.
     #[serde(default)]
@@ -97,6 +106,7 @@ impl RlinguaConfig {
             q_filter: false,
             warm_start_episodes: 0,
             warm_start_updates: 0,
+            dagger_rounds: 0,
             warm_start_critic_updates: 0,
             clip_q: false,
             imitation_decay: false,
@@ -130,6 +140,15 @@ impl RlinguaConfig {
     ///   updates): with 50 episodes and 5,000 updates the cloned actor
     ///   reached about half the controller's success, with these nearly
     ///   all of it on Push.
+    /// - Two DAgger rounds after the cloning (50 episodes each, played by
+    ///   the clone and labelled by the controller), then 10,000
+    ///   critic-only updates, before the actor follows −Q. A fresh critic
+    ///   rates every action near 0, above any return the sparse rewards
+    ///   allow, so its gradient led the clone off its demonstrations (on
+    ///   PickAndPlace success fell from 0.43 to 0.28 within 5k steps);
+    ///   and a critic that has seen only the controller's actions says
+    ///   little about the actor's. With both, every seed of PickAndPlace
+    ///   is at or above the controller from 20k steps on.
     /// - No Q-filter by default: filtering by an untrained critic drops
     ///   about half the imitation rows at random early on, which cost
     ///   0.2 of success by 10k steps.
@@ -142,9 +161,8 @@ impl RlinguaConfig {
             q_filter: false,
             warm_start_episodes: 200,
             warm_start_updates: 20_000,
-            // Off: 5000 critic-only updates did not help on Push in 10k
-            // steps (BENCHMARKS.md).
-            warm_start_critic_updates: 0,
+            dagger_rounds: 2,
+            warm_start_critic_updates: 10_000,
             ..Self::paper()
         }
     }

@@ -19,6 +19,8 @@ use super::RlError;
 use crate::envs::panda::env::Observation;
 use crate::rng::gaussian;
 
+mod warm_start;
+
 /// Evaluation episodes use seeds from here on, apart from any training
 /// episode's, and the same ones at every evaluation.
 pub const EVAL_SEED_BASE: u64 = 1 << 40;
@@ -122,6 +124,21 @@ struct Scratch {
     xn: Vec<f32>,
     action: Vec<f64>,
     action32: Vec<f32>,
+    label: Vec<f64>,
+    label32: Vec<f32>,
+}
+
+/// How an episode is played.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rollout {
+    /// Training: the behaviour policy acts, updates run.
+    Train,
+    /// The warm start's demonstrations: the controller acts throughout,
+    /// no update runs.
+    Demonstrate,
+    /// The warm start's DAgger rounds: the actor acts (with exploration
+    /// noise), the controller labels each state, no update runs.
+    Dagger,
 }
 
 /// A training run's whole state.
@@ -132,6 +149,10 @@ pub struct Trainer {
     agent: Td3,
     rl: ReplayBuffer,
     llm: ReplayBuffer,
+    /// States the actor visited during the warm start's DAgger rounds,
+    /// each with the controller's action for it: imitation targets only
+    /// (the transitions themselves went to R_RL).
+    labels: ReplayBuffer,
     norm: Option<RunningNorm>,
     rng: ChaCha8Rng,
     p_llm: f64,
@@ -183,6 +204,7 @@ impl Trainer {
             agent,
             rl: ReplayBuffer::new(cfg.buffer_size, od, ad, gd),
             llm: ReplayBuffer::new(cfg.buffer_size, od, ad, gd),
+            labels: ReplayBuffer::new(cfg.buffer_size, od, ad, gd),
             norm: cfg.normalize_obs.then(|| RunningNorm::new(od)),
             rng,
             p_llm: if cfg.algo.guided() {
@@ -259,6 +281,11 @@ impl Trainer {
         &self.history
     }
 
+    /// States labelled by the controller in the warm start's DAgger rounds.
+    pub fn labelled_states(&self) -> usize {
+        self.labels.len()
+    }
+
     /// The agent.
     pub fn agent(&self) -> &Td3 {
         &self.agent
@@ -311,73 +338,19 @@ impl Trainer {
             if done {
                 return Ok(Stopped::Finished);
             }
-            self.episode(env, teacher.as_deref_mut(), false)?;
+            self.episode(env, teacher.as_deref_mut(), Rollout::Train)?;
             if on(self, Event::Episode).is_break() {
                 return Ok(Stopped::Interrupted);
             }
         }
     }
 
-    fn warm_start<'t, E: GoalEnv>(
-        &mut self,
-        env: &mut E,
-        mut teacher: Option<&mut (dyn Teacher + 't)>,
-    ) -> Result<(), RlError> {
-        let r = &self.cfg.rlingua;
-        if self.cfg.algo != Algo::RlinguaPlus || r.warm_start_episodes == 0 {
-            return Ok(());
-        }
-        let (episodes, updates) = (r.warm_start_episodes, r.warm_start_updates);
-        for _ in 0..episodes {
-            self.episode(env, teacher.as_deref_mut(), true)?;
-        }
-        if self.llm.is_empty() {
-            return Ok(());
-        }
-        let b = self.cfg.td3.batch_size;
-        for _ in 0..updates {
-            let im = &mut self.scratch.imitation;
-            im.clear();
-            self.llm.sample_into(b, &mut self.rng, None, im);
-            if let Some(n) = &self.norm {
-                n.apply(&mut im.obs);
-            }
-            let loss = self.agent.clone_step(im);
-            if !loss.is_finite() {
-                return Err(RlError::Diverged(self.env_steps));
-            }
-        }
-        // Then the critics alone on the same data, so the actor's first
-        // −Q gradients point somewhere sensible.
-        let her = self.cfg.her.then(|| {
-            (
-                &*env as &dyn GoalReward,
-                1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64),
-            )
-        });
-        for _ in 0..self.cfg.rlingua.warm_start_critic_updates {
-            let batch = &mut self.scratch.batch;
-            batch.clear();
-            self.llm.sample_into(b, &mut self.rng, her, batch);
-            if let Some(n) = &self.norm {
-                n.apply(&mut batch.obs);
-                n.apply(&mut batch.next_obs);
-            }
-            let stats = self.agent.critic_step(batch, &mut self.rng);
-            if !stats.critic_loss.is_finite() {
-                return Err(RlError::Diverged(self.env_steps));
-            }
-        }
-        Ok(())
-    }
-
-    /// One training episode. `warm`: the controller acts throughout and no
-    /// update runs (the behaviour-cloning warm start).
+    /// One episode, played as `mode` says.
     fn episode<'t, E: GoalEnv>(
         &mut self,
         env: &mut E,
         mut teacher: Option<&mut (dyn Teacher + 't)>,
-        warm: bool,
+        mode: Rollout,
     ) -> Result<(), RlError> {
         let seed = episode_seed(self.cfg.seed, self.episodes);
         self.episodes += 1;
@@ -385,14 +358,16 @@ impl Trainer {
         let mut s = std::mem::take(&mut self.scratch);
         s.action.resize(ad, 0.0);
         s.action32.resize(ad, 0.0);
+        s.label.resize(ad, 0.0);
+        s.label32.resize(ad, 0.0);
         let mut obs = env.reset(seed);
         input_of(&obs, &mut s.x);
         let mut use_teacher = false;
         let mut success = false;
         let guided = self.cfg.algo.guided();
         for t in 0.. {
-            if guided {
-                use_teacher = warm
+            if guided && mode != Rollout::Dagger {
+                use_teacher = mode == Rollout::Demonstrate
                     || match self.cfg.rlingua.mixing {
                         Mixing::Step => self.rng.random::<f64>() < self.p_llm,
                         Mixing::Episode if t == 0 => self.rng.random::<f64>() < self.p_llm,
@@ -416,11 +391,26 @@ impl Trainer {
                     }
                 }
             }
-            if guided && !warm {
+            if guided && mode == Rollout::Train {
                 self.p_llm *= self.cfg.rlingua.anneal;
             }
             if !from_teacher {
                 self.actor_action(&mut s);
+            }
+            if let (Rollout::Dagger, Some(teacher)) = (mode, teacher.as_deref_mut()) {
+                // The controller only labels the state; the actor plays.
+                match teacher.act(&obs, &mut s.label) {
+                    Ok(()) => {
+                        for (l, a) in s.label32.iter_mut().zip(&s.label) {
+                            *l = *a as f32;
+                        }
+                        self.labels.push(&s.x, &s.label32, 0.0, &s.x, false);
+                    }
+                    Err(e) => {
+                        self.counters.controller_errors += 1;
+                        self.last_controller_error = Some(format!("step {}: {e}", self.env_steps));
+                    }
+                }
             }
             let step = match env.step(&s.action) {
                 Ok(step) => step,
@@ -448,7 +438,7 @@ impl Trainer {
                 step.terminated,
             );
             self.env_steps += 1;
-            if !warm && self.env_steps > self.cfg.learning_starts {
+            if mode == Rollout::Train && self.env_steps > self.cfg.learning_starts {
                 self.train_step(env, &mut s)?;
             }
             if step.terminated || step.truncated {
@@ -460,6 +450,7 @@ impl Trainer {
         }
         self.rl.end_episode();
         self.llm.end_episode();
+        self.labels.end_episode();
         self.recent.push_back(success);
         if self.recent.len() > RECENT {
             self.recent.pop_front();
@@ -490,37 +481,19 @@ impl Trainer {
 
     fn train_step<E: GoalEnv>(&mut self, env: &E, s: &mut Scratch) -> Result<(), RlError> {
         let b = self.cfg.td3.batch_size;
-        let r = &self.cfg.rlingua;
         let plus = self.cfg.algo == Algo::RlinguaPlus;
-        let her = self.cfg.her.then(|| {
-            (
-                env as &dyn GoalReward,
-                1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64),
-            )
-        });
-        let (n_rl, n_llm) = (self.rl.len(), self.llm.len());
-        let from_llm = match (plus && r.llm_for_critics, n_rl, n_llm) {
-            (_, 0, 0) => return Ok(()),
-            (false, 0, _) => return Ok(()),
-            (true, 0, _) => b,
-            (true, _, _) => (b as f64 * n_llm as f64 / (n_rl + n_llm) as f64).round() as usize,
-            (false, _, _) => 0,
-        };
-        let batch = &mut s.batch;
-        batch.clear();
-        if b > from_llm {
-            self.rl.sample_into(b - from_llm, &mut self.rng, her, batch);
+        if !self.critic_batch(env, b, &mut s.batch) {
+            return Ok(());
         }
-        if from_llm > 0 {
-            self.llm.sample_into(from_llm, &mut self.rng, her, batch);
-        }
-        let imitate = self.cfg.algo.guided() && n_llm > 0 && r.imitation > 0.0;
+        let imitate = self.cfg.algo.guided()
+            && self.llm.len() + self.labels.len() > 0
+            && self.cfg.rlingua.imitation > 0.0;
         if imitate {
             s.imitation.clear();
-            // No relabelling: the controller's action answers the real goal.
-            self.llm
-                .sample_into(b, &mut self.rng, None, &mut s.imitation);
+            self.imitation_batch(b, &mut s.imitation);
         }
+        let r = &self.cfg.rlingua;
+        let batch = &mut s.batch;
         if let Some(n) = &self.norm {
             n.apply(&mut batch.obs);
             n.apply(&mut batch.next_obs);
@@ -556,6 +529,54 @@ impl Trainer {
         }
         self.last = stats;
         Ok(())
+    }
+
+    /// A critic batch of `n` rows into `out`: from R_RL, and with
+    /// RLingua-plus's `llm_for_critics` from R_LLM too in proportion to
+    /// the buffers' sizes, relabelled by HER when it is on. False when
+    /// there is nothing to sample yet.
+    fn critic_batch(&mut self, env: &dyn GoalReward, n: usize, out: &mut Batch) -> bool {
+        let plus = self.cfg.algo == Algo::RlinguaPlus;
+        let her = self
+            .cfg
+            .her
+            .then(|| (env, 1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64)));
+        let (n_rl, n_llm) = (self.rl.len(), self.llm.len());
+        let from_llm = match (plus && self.cfg.rlingua.llm_for_critics, n_rl, n_llm) {
+            (_, 0, 0) | (false, 0, _) => return false,
+            (true, 0, _) => n,
+            (true, _, _) => (n as f64 * n_llm as f64 / (n_rl + n_llm) as f64).round() as usize,
+            (false, _, _) => 0,
+        };
+        out.clear();
+        if n > from_llm {
+            self.rl.sample_into(n - from_llm, &mut self.rng, her, out);
+        }
+        if from_llm > 0 {
+            self.llm.sample_into(from_llm, &mut self.rng, her, out);
+        }
+        true
+    }
+
+    /// An imitation batch of `n` rows appended to `out`: the controller's
+    /// own transitions (R_LLM) and the DAgger labels, in proportion to
+    /// their sizes. No relabelling: the controller's action answers the
+    /// real goal.
+    fn imitation_batch(&mut self, n: usize, out: &mut Batch) {
+        let (n_llm, n_labels) = (self.llm.len(), self.labels.len());
+        let from_labels = if n_labels == 0 {
+            0
+        } else {
+            (n as f64 * n_labels as f64 / (n_llm + n_labels) as f64).round() as usize
+        };
+        if n > from_labels {
+            self.llm
+                .sample_into(n - from_labels, &mut self.rng, None, out);
+        }
+        if from_labels > 0 {
+            self.labels
+                .sample_into(from_labels, &mut self.rng, None, out);
+        }
     }
 
     fn eval_point<E: GoalEnv>(&mut self, env: &mut E) -> EvalPoint {
