@@ -385,10 +385,7 @@ impl Trainer {
                         from_teacher = true;
                         self.counters.controller_steps += 1;
                     }
-                    Err(e) => {
-                        self.counters.controller_errors += 1;
-                        self.last_controller_error = Some(format!("step {}: {e}", self.env_steps));
-                    }
+                    Err(e) => self.controller_failed(&e),
                 }
             }
             if guided && mode == Rollout::Train {
@@ -406,10 +403,7 @@ impl Trainer {
                         }
                         self.labels.push(&s.x, &s.label32, 0.0, &s.x, false);
                     }
-                    Err(e) => {
-                        self.counters.controller_errors += 1;
-                        self.last_controller_error = Some(format!("step {}: {e}", self.env_steps));
-                    }
+                    Err(e) => self.controller_failed(&e),
                 }
             }
             let step = match env.step(&s.action) {
@@ -457,6 +451,12 @@ impl Trainer {
         }
         self.scratch = s;
         Ok(())
+    }
+
+    /// Count a step where the controller gave no action, and keep why.
+    fn controller_failed(&mut self, e: &TeacherError) {
+        self.counters.controller_errors += 1;
+        self.last_controller_error = Some(format!("step {}: {e}", self.env_steps));
     }
 
     /// The actor's action (uniform random before learning starts), with
