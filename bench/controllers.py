@@ -59,12 +59,12 @@ def slide(i):
     flat = np.array([to_target[0], to_target[1], 0.0])
     distance = norm(flat)
     d = normalize(flat)
-    needed = min(float(np.sqrt(2.0 * 0.25 * distance)) + 0.05, 0.9)
+    needed = min(float(np.sqrt(2.0 * 0.3 * distance)) + 0.05, 0.9)
     speed = norm(v)
     if distance < 0.02 or speed >= needed:
         return np.zeros(3)
     side = 1.0 if d[1] >= 0.0 else -1.0
-    corner = np.array([0.01, 0.012 * side, 0.0])
+    corner = np.array([0.011, 0.021 * side, 0.0])
     contact = o - d * 0.031 - corner
     rel = contact - g
     rel_flat = np.array([rel[0], rel[1], 0.0])

@@ -3,23 +3,25 @@
 //
 // A flat face sends a round puck along the face's normal, whatever the
 // direction of the push; a vertical edge sends it along the line from the
-// edge through its centre. So the fingers' leading corner (1 cm ahead of
-// the grasp point, 1.2 cm to the side) is put on the line from the target
-// through the puck, and kept there while pushing.
+// edge through its centre. So the fingers' leading corner is put on the
+// line from the target through the puck, and kept there while pushing.
+// The corner is where the closed fingers' back edge meets the puck's top
+// rim: 1.1 cm ahead of the grasp point and 2.1 cm to the side (a Franka
+// finger thickens toward the hand).
 fn controller(gripper_position, object_position, object_speed, target_position) {
     let to_target = target_position - object_position;
     let flat = [to_target.x, to_target.y, 0.0];
     let distance = norm(flat);
     let dir = normalize(flat);
-    // Friction stops the puck at about 0.25 m/s² or more; faster is fine,
-    // the episode ends as the puck passes over the target.
-    let needed = min(sqrt(2.0 * 0.25 * distance) + 0.05, 0.9);
+    // Friction stops the puck at about 0.2-0.23 m/s²; aim for 0.3, since
+    // faster is fine: the episode ends as the puck passes over the target.
+    let needed = min(sqrt(2.0 * 0.3 * distance) + 0.05, 0.9);
     let speed = norm(object_speed);
     if distance < 0.02 || speed >= needed {
         return zeros(3);                         // let it slide
     }
     let side = if dir.y >= 0.0 { 1.0 } else { -1.0 };
-    let corner = [0.01, 0.012 * side, 0.0];
+    let corner = [0.011, 0.021 * side, 0.0];
     let contact = object_position - dir * 0.031 - corner;
     let rel = contact - gripper_position;
     let rel_flat = [rel.x, rel.y, 0.0];

@@ -44,10 +44,22 @@ pub struct Hand {
     pub finger_force: f64,
     /// Friction coefficient of the finger pads.
     pub finger_friction: f64,
-    /// Finger box half extents (m).
-    pub finger_half_extents: [f64; 3],
-    /// Finger box centre beyond the flange (m).
-    pub finger_centre_z: f64,
+    /// A finger's shape: the convex hull of these cross-sections, from
+    /// the root to the tip.
+    pub finger_profile: Vec<FingerSection>,
+}
+
+/// One horizontal cross-section of a finger: a rectangle from the pad
+/// (the inner face, where the closed fingers meet) to the finger's back.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FingerSection {
+    /// Height beyond the flange (m).
+    pub z: f64,
+    /// Half the finger's width across the closing direction (m).
+    pub half_width: f64,
+    /// Distance from the pad to the finger's back (m).
+    pub thickness: f64,
 }
 
 /// The whole robot.

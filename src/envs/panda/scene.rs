@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use super::model::PandaModel;
+use super::model::{FingerSection, PandaModel};
 
 /// Physics step (s), as panda_gym.
 pub const PHYSICS_DT: f64 = 1.0 / 500.0;
@@ -225,20 +225,21 @@ impl Scene {
         let mut fingers = [hand; 2];
         let mut finger_joints = Vec::new();
         let mut finger_frames = [(Isometry::identity(), Isometry::identity()); 2];
-        let fe = h.finger_half_extents;
         for (k, side) in [1.0f64, -1.0].iter().enumerate() {
+            // The finger's frame has its origin on the pad at the grasp
+            // point's height, so the joint's frames differ only by the
+            // slide; its mass is spread over its shape.
             let finger = bodies.insert(
                 RigidBodyBuilder::dynamic()
-                    .additional_mass_properties(box_mass(h.finger_mass, fe))
                     .gravity_scale(GRAVITY_SCALE)
                     .ccd_enabled(false),
             );
             colliders.insert_with_parent(
                 friction(
-                    ColliderBuilder::cuboid(fe[0] as f32, fe[1] as f32, fe[2] as f32),
+                    finger_collider(&h.finger_profile, *side, m.grasp_offset),
                     h.finger_friction,
                 )
-                .density(0.0),
+                .mass(h.finger_mass as f32),
                 finger,
                 &mut bodies,
             );
@@ -246,8 +247,8 @@ impl Scene {
                 &Vector3::z_axis(),
                 side * std::f64::consts::FRAC_PI_2,
             );
-            let f1 = Isometry3::from_parts(Translation3::new(0.0, 0.0, h.finger_centre_z), slide);
-            let f2 = Isometry3::from_parts(Translation3::new(0.0, -side * fe[1], 0.0), slide);
+            let f1 = Isometry3::from_parts(Translation3::new(0.0, 0.0, m.grasp_offset), slide);
+            let f2 = Isometry3::from_parts(Translation3::identity(), slide);
             let (f1, f2) = (iso32(&f1), iso32(&f2));
             finger_frames[k] = (f1, f2);
             let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
@@ -495,6 +496,26 @@ impl Scene {
 /// `additional_mass` alone would leave the inertia at zero (the colliders
 /// have zero density), and a point-mass hand on joint 7 makes the wrist
 /// blow up when the hand is pressed into an object.
+/// A finger's collider in its own frame (origin on the pad at the grasp
+/// point's height): the convex hull of the profile's sections, its back
+/// toward `side` along y.
+fn finger_collider(profile: &[FingerSection], side: f64, grasp_offset: f64) -> ColliderBuilder {
+    let points: Vec<Point<f32>> = profile
+        .iter()
+        .flat_map(|s| {
+            let z = (s.z - grasp_offset) as f32;
+            let (w, t) = (s.half_width as f32, (side * s.thickness) as f32);
+            [
+                point![-w, 0.0, z],
+                point![w, 0.0, z],
+                point![-w, t, z],
+                point![w, t, z],
+            ]
+        })
+        .collect();
+    ColliderBuilder::convex_hull(&points).expect("the finger profile spans a solid")
+}
+
 fn box_mass(mass: f64, half: [f64; 3]) -> MassProperties {
     let [a, b, c] = half.map(|x| x * x);
     let inertia = vector![b + c, a + c, a + b] * (mass / 3.0);

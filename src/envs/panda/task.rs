@@ -31,6 +31,8 @@ pub const TASKS: [Task; 5] = [
 ];
 
 const CUBE: f64 = 0.04;
+/// Height of the Slide puck (m); its radius is 0.03.
+const PUCK_HEIGHT: f64 = 0.03;
 const RANGE: f64 = 0.15;
 
 impl Task {
@@ -158,13 +160,17 @@ impl Task {
                 (vec![cube(obj)], goal.as_slice().to_vec())
             }
             Task::Slide => {
-                let goal = Vector3::new(0.4 + u(), u(), 0.01);
+                // panda_gym's puck is 3 cm tall, and its goal sits 3 cm up
+                // (where its cubes' centres would be), so a puck resting
+                // on the goal is 1.5 cm from it: success needs the xy
+                // distance under 4.77 cm, not 5.
+                let goal = Vector3::new(0.4 + u(), u(), PUCK_HEIGHT);
                 let obj = xy(&mut u);
                 let puck = ObjectSpec {
-                    shape: Shape::Cylinder(0.03, 0.02),
+                    shape: Shape::Cylinder(0.03, PUCK_HEIGHT),
                     mass: 1.0,
                     friction: 0.04,
-                    position: obj + Vector3::new(0.0, 0.0, 0.01),
+                    position: obj + Vector3::new(0.0, 0.0, PUCK_HEIGHT / 2.0),
                 };
                 (vec![puck], goal.as_slice().to_vec())
             }
