@@ -139,10 +139,14 @@ pub fn solve(
 
 /// `min ½ xᵀPx + cᵀx` subject to `lo − q ≤ x ≤ hi − q`.
 ///
-/// When the unconstrained minimiser `−P⁻¹c` is feasible it is the QP's
-/// solution (the problem is convex), and one 7×7 Cholesky solve costs far
-/// less than an interior-point run; clarabel is called only when a limit
-/// binds.
+/// The problem is convex, so any point that satisfies its KKT conditions
+/// is the solution. Two cheap guesses are tried first, each checked
+/// exactly: the unconstrained minimiser `−P⁻¹c` (one 7×7 Cholesky solve),
+/// then a few rounds of a primal-dual active set (Hintermüller, Ito and
+/// Kunisch 2002): fix the joints at the limits they cross, solve for the
+/// rest, free those whose multiplier has the wrong sign. clarabel's
+/// interior-point run is called only when neither settles, and is the
+/// reference the cheap paths are tested against.
 fn qp(
     p: &DMatrix<f64>,
     c: &DVector<f64>,
@@ -150,13 +154,77 @@ fn qp(
     hi: &[f64; 7],
     q: &[f64; 7],
 ) -> Result<[f64; 7], IkError> {
-    if let Some(chol) = p.clone().cholesky() {
-        let x = chol.solve(&(-c));
-        if (0..7).all(|i| x[i].is_finite() && lo[i] - q[i] <= x[i] && x[i] <= hi[i] - q[i]) {
-            return Ok(std::array::from_fn(|i| x[i]));
-        }
+    let l: [f64; 7] = std::array::from_fn(|i| lo[i] - q[i]);
+    let u: [f64; 7] = std::array::from_fn(|i| hi[i] - q[i]);
+    if let Some(x) = active_set(p, c, &l, &u) {
+        return Ok(x);
     }
     qp_constrained(p, c, lo, hi, q)
+}
+
+/// Which bound a variable is held at.
+#[derive(Clone, Copy, PartialEq)]
+enum Bound {
+    Free,
+    Lower,
+    Upper,
+}
+
+/// The box-constrained QP's solution by a primal-dual active set, or
+/// `None` if it does not settle in a few rounds.
+fn active_set(p: &DMatrix<f64>, c: &DVector<f64>, l: &[f64; 7], u: &[f64; 7]) -> Option<[f64; 7]> {
+    const ROUNDS: usize = 8;
+    // Feasibility slack, far below the IK's 1e-5 m tolerance.
+    const EPS: f64 = 1e-12;
+    let mut set = [Bound::Free; 7];
+    for _ in 0..ROUNDS {
+        // Solve for the free joints with the others at their bounds.
+        let free: Vec<usize> = (0..7).filter(|&i| set[i] == Bound::Free).collect();
+        let mut x = [0.0; 7];
+        for i in 0..7 {
+            x[i] = match set[i] {
+                Bound::Lower => l[i],
+                Bound::Upper => u[i],
+                Bound::Free => 0.0,
+            };
+        }
+        if !free.is_empty() {
+            let pf = DMatrix::from_fn(free.len(), free.len(), |r, k| p[(free[r], free[k])]);
+            let rhs = DVector::from_fn(free.len(), |r, _| {
+                let i = free[r];
+                -c[i]
+                    - (0..7)
+                        .filter(|&k| set[k] != Bound::Free)
+                        .map(|k| p[(i, k)] * x[k])
+                        .sum::<f64>()
+            });
+            let xf = pf.cholesky()?.solve(&rhs);
+            for (r, &i) in free.iter().enumerate() {
+                x[i] = xf[r];
+            }
+        }
+        if !x.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        // KKT: free joints within bounds; at a lower bound the gradient
+        // pushes down (g ≥ 0), at an upper bound up (g ≤ 0).
+        let mut next = set;
+        for i in 0..7 {
+            let g = c[i] + (0..7).map(|k| p[(i, k)] * x[k]).sum::<f64>();
+            next[i] = match set[i] {
+                Bound::Free if x[i] < l[i] - EPS => Bound::Lower,
+                Bound::Free if x[i] > u[i] + EPS => Bound::Upper,
+                Bound::Lower if g < 0.0 => Bound::Free,
+                Bound::Upper if g > 0.0 => Bound::Free,
+                b => b,
+            };
+        }
+        if next == set {
+            return Some(std::array::from_fn(|i| x[i].clamp(l[i], u[i])));
+        }
+        set = next;
+    }
+    None
 }
 
 fn qp_constrained(
@@ -256,5 +324,44 @@ mod tests {
         for (i, j) in m.joints.iter().enumerate() {
             assert!((q[i] - m.neutral[i]).abs() <= j.velocity * 0.04 + 1e-9);
         }
+    }
+
+    /// The active-set path gives clarabel's answer on random convex box
+    /// QPs of the IK's size, with between none and all bounds binding.
+    #[test]
+    fn the_active_set_agrees_with_clarabel() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut settled = 0;
+        for _ in 0..500 {
+            let a = DMatrix::from_fn(6, 7, |_, _| rng.random_range(-1.0..1.0));
+            let mut p = a.transpose() * &a;
+            for i in 0..7 {
+                p[(i, i)] += 1e-4;
+            }
+            let c = DVector::from_fn(7, |_, _| rng.random_range(-1.0..1.0));
+            let q = [0.0; 7];
+            let reach = rng.random_range(0.01..2.0);
+            let lo = [-reach; 7];
+            let hi: [f64; 7] = std::array::from_fn(|_| rng.random_range(0.0..reach));
+            let reference = qp_constrained(&p, &c, &lo, &hi, &q).unwrap();
+            let l: [f64; 7] = std::array::from_fn(|i| lo[i] - q[i]);
+            let u: [f64; 7] = std::array::from_fn(|i| hi[i] - q[i]);
+            if let Some(x) = active_set(&p, &c, &l, &u) {
+                settled += 1;
+                let cost = |x: &[f64; 7]| {
+                    let v = DVector::from_column_slice(x);
+                    0.5 * (v.transpose() * &p * &v)[0] + c.dot(&v)
+                };
+                assert!(
+                    cost(&x) <= cost(&reference) + 1e-7,
+                    "active set {x:?} costs more than clarabel's {reference:?}"
+                );
+                for i in 0..7 {
+                    assert!(l[i] <= x[i] && x[i] <= u[i]);
+                }
+            }
+        }
+        assert!(settled > 450, "the active set settled on {settled} of 500");
     }
 }
