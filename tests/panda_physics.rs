@@ -4,7 +4,7 @@ use lingo::envs::panda::env::{ControlMode, EnvError, PandaEnv, RewardType};
 use lingo::envs::panda::ik::{self, IkSettings};
 use lingo::envs::panda::kinematics::grasp_pose;
 use lingo::envs::panda::model::PandaModel;
-use lingo::envs::panda::scene::{ObjectSpec, Scene, Shape, Table, SUBSTEPS};
+use lingo::envs::panda::scene::{Fingers, ObjectSpec, Scene, Shape, Table, SUBSTEPS};
 use lingo::envs::panda::task::Task;
 use nalgebra::Vector3;
 
@@ -29,7 +29,7 @@ fn cube(x: f64, y: f64) -> ObjectSpec {
 #[test]
 fn the_arm_holds_the_neutral_pose_and_a_cube_stays_put() {
     let m = PandaModel::bundled();
-    let mut s = Scene::new(&m.neutral, 0.0, TABLE, &[cube(0.1, 0.1)]);
+    let mut s = Scene::new(&m.neutral, Fingers::Moving(0.0), TABLE, &[cube(0.1, 0.1)]);
     let start = s.grasp_point().0;
     let expected = grasp_pose(m, &m.neutral).translation.vector;
     assert!(
@@ -58,7 +58,7 @@ fn the_arm_holds_the_neutral_pose_and_a_cube_stays_put() {
 #[test]
 fn ik_tracks_a_square_in_physics() {
     let m = PandaModel::bundled();
-    let mut s = Scene::new(&m.neutral, 0.0, TABLE, &[]);
+    let mut s = Scene::new(&m.neutral, Fingers::Moving(0.0), TABLE, &[]);
     let start = s.grasp_point().0;
     let settings = IkSettings::default();
     let mut worst: f64 = 0.0;
@@ -129,7 +129,7 @@ fn wait(s: &mut Scene, seconds: f64) {
 #[test]
 fn a_grasped_cube_stays_in_hand_while_lifted() {
     let m = PandaModel::bundled();
-    let mut s = Scene::new(&m.neutral, 0.08, TABLE, &[cube(0.05, 0.0)]);
+    let mut s = Scene::new(&m.neutral, Fingers::Moving(0.08), TABLE, &[cube(0.05, 0.0)]);
     let c = s.object(0).0;
     move_to(&mut s, c + Vector3::new(0.0, 0.0, 0.08), 10);
     move_to(&mut s, c, 10);
@@ -164,7 +164,7 @@ fn the_puck_slides_and_the_cube_does_not() {
         position: Vector3::new(0.0, 0.0, 0.01),
     };
     let speed_after_push = |table: Table, o: ObjectSpec| {
-        let mut s = Scene::new(&m.neutral, 0.0, table, &[o]);
+        let mut s = Scene::new(&m.neutral, Fingers::Blocked, table, &[o]);
         wait(&mut s, 0.1);
         s.push_object(0, Vector3::new(0.5, 0.0, 0.0));
         wait(&mut s, 0.5);

@@ -114,7 +114,7 @@ impl PandaEnv {
     /// ```
     pub fn new(task: Task, reward_type: RewardType, control: ControlMode) -> Self {
         let model = PandaModel::bundled();
-        let scene = Scene::new(&model.neutral, 0.0, task.table(), &[]);
+        let scene = Scene::new(&model.neutral, task.fingers(), task.table(), &[]);
         Self {
             task,
             reward_type,
@@ -154,7 +154,12 @@ impl PandaEnv {
         let mut rng = ChaCha8Rng::seed_from_u64(seed.unwrap_or(0));
         let (objects, goal) = self.task.sample(&mut rng);
         // A fresh world each episode: nothing carries over from the last.
-        self.scene = Scene::new(&self.model.neutral, 0.0, self.task.table(), &objects);
+        self.scene = Scene::new(
+            &self.model.neutral,
+            self.task.fingers(),
+            self.task.table(),
+            &objects,
+        );
         self.goal = goal;
         self.steps = 0;
         self.running = true;

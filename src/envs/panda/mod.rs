@@ -9,6 +9,7 @@
 //! `panda-*` schema's inputs and a controller's output back to an action.
 
 pub mod binding;
+mod broad_phase;
 pub mod env;
 pub mod ik;
 pub mod kinematics;

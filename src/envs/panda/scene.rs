@@ -4,6 +4,7 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
+use super::broad_phase::AllPairs;
 use super::model::{FingerSection, PandaModel};
 
 /// Physics step (s), as panda_gym.
@@ -25,6 +26,19 @@ const DEFAULT_FRICTION: f32 = 0.5;
 /// few millimetres that the position motors cannot remove with one solver
 /// substep.
 const GRAVITY_SCALE: f32 = 0.0;
+
+/// How the fingers are simulated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fingers {
+    /// Each on a position-controlled prismatic joint; they start this far
+    /// apart (m).
+    Moving(f64),
+    /// Closed and fixed to the hand: panda_gym's `block_gripper` (Reach,
+    /// Push, Slide), where the fingers are held shut throughout. Two
+    /// fewer joints make the arm's mass matrix, most of a physics step's
+    /// cost, about a third cheaper.
+    Blocked,
+}
 
 /// An object of a task.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,7 +77,7 @@ pub struct Scene {
     pipeline: PhysicsPipeline,
     params: IntegrationParameters,
     islands: IslandManager,
-    broad_phase: DefaultBroadPhase,
+    broad_phase: AllPairs,
     narrow_phase: NarrowPhase,
     bodies: RigidBodySet,
     colliders: ColliderSet,
@@ -75,8 +89,9 @@ pub struct Scene {
     links: [RigidBodyHandle; 7],
     arm_joints: [MultibodyJointHandle; 7],
     hand: RigidBodyHandle,
-    fingers: [RigidBodyHandle; 2],
-    finger_joints: [MultibodyJointHandle; 2],
+    /// The finger bodies (empty when blocked: they are part of the hand).
+    fingers: Vec<RigidBodyHandle>,
+    finger_joints: Vec<MultibodyJointHandle>,
     objects: Vec<RigidBodyHandle>,
     /// The joint frames on each side, for reading joint angles back.
     arm_frames: [(Isometry<f32>, Isometry<f32>); 7],
@@ -94,8 +109,13 @@ fn x_to_z() -> UnitQuaternion<f64> {
 }
 
 impl Scene {
-    /// The arm at `q` (fingers at `finger_width`), the table and `objects`.
-    pub fn new(q: &[f64; 7], finger_width: f64, table: Table, specs: &[ObjectSpec]) -> Scene {
+    /// The arm at `q`, its `fingers`, the table and `objects`.
+    pub fn new(q: &[f64; 7], fingers: Fingers, table: Table, specs: &[ObjectSpec]) -> Scene {
+        let finger_width = match fingers {
+            Fingers::Moving(w) => w,
+            Fingers::Blocked => 0.0,
+        };
+        let blocked = fingers == Fingers::Blocked;
         let m = PandaModel::bundled();
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -221,11 +241,21 @@ impl Scene {
         mb.insert(links[6], hand, fixed, true).expect("a tree");
 
         // Two fingers sliding along the hand's y axis, each opening by
-        // half the width.
-        let mut fingers = [hand; 2];
+        // half the width, or fixed to the hand when blocked.
+        let mut fingers = Vec::new();
         let mut finger_joints = Vec::new();
         let mut finger_frames = [(Isometry::identity(), Isometry::identity()); 2];
         for (k, side) in [1.0f64, -1.0].iter().enumerate() {
+            let shape = friction(
+                finger_collider(&h.finger_profile, *side, m.grasp_offset),
+                h.finger_friction,
+            )
+            .mass(h.finger_mass as f32);
+            if blocked {
+                let at = Translation3::new(0.0, 0.0, m.grasp_offset as f32);
+                colliders.insert_with_parent(shape.position(at.into()), hand, &mut bodies);
+                continue;
+            }
             // The finger's frame has its origin on the pad at the grasp
             // point's height, so the joint's frames differ only by the
             // slide; its mass is spread over its shape.
@@ -234,15 +264,7 @@ impl Scene {
                     .gravity_scale(GRAVITY_SCALE)
                     .ccd_enabled(false),
             );
-            colliders.insert_with_parent(
-                friction(
-                    finger_collider(&h.finger_profile, *side, m.grasp_offset),
-                    h.finger_friction,
-                )
-                .mass(h.finger_mass as f32),
-                finger,
-                &mut bodies,
-            );
+            colliders.insert_with_parent(shape, finger, &mut bodies);
             let slide = UnitQuaternion::from_axis_angle(
                 &Vector3::z_axis(),
                 side * std::f64::consts::FRAC_PI_2,
@@ -265,7 +287,7 @@ impl Scene {
                 .motor_max_force(JointAxis::LinX, h.finger_force as f32)
                 .build();
             finger_joints.push(mb.insert(hand, finger, joint, true).expect("a tree"));
-            fingers[k] = finger;
+            fingers.push(finger);
         }
 
         // Start at `q`: set the generalized coordinates, then place bodies.
@@ -335,7 +357,7 @@ impl Scene {
             pipeline: PhysicsPipeline::new(),
             params,
             islands: IslandManager::new(),
-            broad_phase: DefaultBroadPhase::new(),
+            broad_phase: AllPairs::new(),
             narrow_phase: NarrowPhase::new(),
             bodies,
             colliders,
@@ -348,7 +370,7 @@ impl Scene {
             arm_joints: arm_joints.try_into().expect("seven joints"),
             hand,
             fingers,
-            finger_joints: finger_joints.try_into().expect("two fingers"),
+            finger_joints,
             objects,
             arm_frames,
             finger_frames,
@@ -391,7 +413,8 @@ impl Scene {
         }
     }
 
-    /// Set the finger width target (m, clamped to the travel).
+    /// Set the finger width target (m, clamped to the travel; no effect
+    /// when the fingers are blocked).
     pub fn set_finger_target(&mut self, width: f64) {
         let half = (width / 2.0).clamp(0.0, self.model.hand.finger_travel) as f32;
         for h in &self.finger_joints {
@@ -425,9 +448,9 @@ impl Scene {
         })
     }
 
-    /// The distance between the fingers (m).
+    /// The distance between the fingers (m; 0 when they are blocked).
     pub fn finger_width(&self) -> f64 {
-        (0..2)
+        (0..self.fingers.len())
             .map(|k| {
                 let (f1, f2) = &self.finger_frames[k];
                 let a = self.body(self.hand).position() * f1;

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use rand::Rng;
 
-use super::scene::{ObjectSpec, Shape, Table};
+use super::scene::{Fingers, ObjectSpec, Shape, Table};
 
 /// One of panda_gym's tasks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -75,6 +75,16 @@ impl Task {
     /// Whether the fingers move (otherwise they are blocked closed).
     pub fn gripper_free(self) -> bool {
         matches!(self, Task::PickAndPlace | Task::Stack)
+    }
+
+    /// The fingers the task's scene is built with: closed at the start
+    /// when they move, fixed shut when they are blocked.
+    pub fn fingers(self) -> Fingers {
+        if self.gripper_free() {
+            Fingers::Moving(0.0)
+        } else {
+            Fingers::Blocked
+        }
     }
 
     /// Steps before truncation.
