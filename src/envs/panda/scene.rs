@@ -27,6 +27,9 @@ const DEFAULT_FRICTION: f32 = 0.5;
 /// substep.
 const GRAVITY_SCALE: f32 = 0.0;
 
+/// Friction-only solver iterations while a finger touches an object.
+const GRASP_FRICTION_ITERATIONS: usize = 8;
+
 /// How the fingers are simulated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fingers {
@@ -92,6 +95,8 @@ pub struct Scene {
     /// The finger bodies (empty when blocked: they are part of the hand).
     fingers: Vec<RigidBodyHandle>,
     finger_joints: Vec<MultibodyJointHandle>,
+    /// The fingers' colliders, whatever body carries them.
+    finger_colliders: Vec<ColliderHandle>,
     objects: Vec<RigidBodyHandle>,
     /// The joint frames on each side, for reading joint angles back.
     arm_frames: [(Isometry<f32>, Isometry<f32>); 7],
@@ -243,6 +248,7 @@ impl Scene {
         // Two fingers sliding along the hand's y axis, each opening by
         // half the width, or fixed to the hand when blocked.
         let mut fingers = Vec::new();
+        let mut finger_colliders = Vec::new();
         let mut finger_joints = Vec::new();
         let mut finger_frames = [(Isometry::identity(), Isometry::identity()); 2];
         for (k, side) in [1.0f64, -1.0].iter().enumerate() {
@@ -253,7 +259,11 @@ impl Scene {
             .mass(h.finger_mass as f32);
             if blocked {
                 let at = Translation3::new(0.0, 0.0, m.grasp_offset as f32);
-                colliders.insert_with_parent(shape.position(at.into()), hand, &mut bodies);
+                finger_colliders.push(colliders.insert_with_parent(
+                    shape.position(at.into()),
+                    hand,
+                    &mut bodies,
+                ));
                 continue;
             }
             // The finger's frame has its origin on the pad at the grasp
@@ -264,7 +274,7 @@ impl Scene {
                     .gravity_scale(GRAVITY_SCALE)
                     .ccd_enabled(false),
             );
-            colliders.insert_with_parent(shape, finger, &mut bodies);
+            finger_colliders.push(colliders.insert_with_parent(shape, finger, &mut bodies));
             let slide = UnitQuaternion::from_axis_angle(
                 &Vector3::z_axis(),
                 side * std::f64::consts::FRAC_PI_2,
@@ -340,15 +350,16 @@ impl Scene {
         // much as the tests' tolerance). rapier's "solver iterations" are
         // substeps, each recomputing the multibody's mass matrix — most of
         // a step's cost — so there is one, with two PGS iterations in it
-        // and extra friction iterations, which are what keeps a grasped
-        // cube from creeping out of the fingers.
+        // and, while a finger touches an object, extra friction iterations
+        // (see `step_physics`).
+
         let params = IntegrationParameters {
             dt: PHYSICS_DT as f32,
             normalized_allowed_linear_error: 0.0002,
             contact_natural_frequency: 500.0,
             num_solver_iterations: std::num::NonZeroUsize::MIN,
             num_internal_pgs_iterations: 2,
-            num_additional_friction_iterations: 8,
+            num_additional_friction_iterations: GRASP_FRICTION_ITERATIONS,
             ..IntegrationParameters::default()
         };
 
@@ -371,6 +382,7 @@ impl Scene {
             hand,
             fingers,
             finger_joints,
+            finger_colliders,
             objects,
             arm_frames,
             finger_frames,
@@ -379,6 +391,15 @@ impl Scene {
 
     /// One physics step.
     pub fn step_physics(&mut self) {
+        // The extra friction iterations keep a grasped object from
+        // creeping out of the fingers; nothing else needs them, and they
+        // are about a sixth of a step's cost, so they run only while a
+        // finger touched something movable at the end of the last step.
+        self.params.num_additional_friction_iterations = if self.fingers_touch_an_object() {
+            GRASP_FRICTION_ITERATIONS
+        } else {
+            0
+        };
         self.pipeline.step(
             &self.gravity,
             &self.params,
@@ -394,6 +415,22 @@ impl Scene {
             &(),
             &(),
         );
+    }
+
+    fn fingers_touch_an_object(&self) -> bool {
+        self.finger_colliders.iter().any(|&f| {
+            self.narrow_phase.contact_pairs_with(f).any(|pair| {
+                let other = if pair.collider1 == f {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                pair.has_any_active_contact
+                    && self.colliders[other]
+                        .parent()
+                        .is_some_and(|b| self.objects.contains(&b))
+            })
+        })
     }
 
     /// Set the arm joints' position targets (clamped to the limits).
