@@ -2,13 +2,19 @@
 panda_gym 3 on PyBullet and lingo on rapier, measured in the same run,
 with the ratio.
 
+The two are measured in turn, env by env, and the whole round is repeated
+(`--rounds`), so a change in the machine's load between measurements
+moves single ratios but not the median, which is what is printed (with
+the range over rounds).
+
     bench/setup_venv.sh
-    bench/.venv/bin/python bench/panda_gym_speed.py [--steps 2000]
+    bench/.venv/bin/python bench/panda_gym_speed.py [--steps 2000] [--rounds 3]
 """
 
 import argparse
 import pathlib
 import re
+import statistics
 import subprocess
 import time
 
@@ -36,20 +42,31 @@ def panda_gym_rate(name, steps):
     return rate
 
 
+def lingo_rate(name, steps):
+    out = subprocess.run(
+        ["cargo", "bench", "--quiet", "--bench", "panda", "--", str(steps), name, "--one-thread"],
+        cwd=ROOT, check=True, capture_output=True, text=True,
+    ).stdout
+    return float(re.search(rf"^{name}\s+(\d+)", out, re.M).group(1))
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--rounds", type=int, default=3)
     args = p.parse_args()
-    out = subprocess.run(
-        ["cargo", "bench", "--quiet", "--bench", "panda", "--", str(args.steps)],
-        cwd=ROOT, check=True, capture_output=True, text=True,
-    ).stdout
-    lingo = {m.group(1): float(m.group(2)) for m in re.finditer(r"^(Panda\w+)\s+(\d+)", out, re.M)}
-    print(f"{'env':20} {'panda_gym':>10} {'lingo':>8} {'ratio':>6}   (steps/s, one thread)")
+    rates = {name: ([], []) for name in ENVS}
+    for _ in range(args.rounds):
+        for name in ENVS:
+            rates[name][0].append(panda_gym_rate(name, args.steps))
+            rates[name][1].append(lingo_rate(name, args.steps))
+    print(f"{'env':20} {'panda_gym':>10} {'lingo':>8} {'ratio':>6}  {'ratio range':>12}   "
+          f"(steps/s, one thread, medians of {args.rounds} rounds)")
     for name in ENVS:
-        a = panda_gym_rate(name, args.steps)
-        b = lingo[name]
-        print(f"{name:20} {a:10.0f} {b:8.0f} {b / a:5.1f}x", flush=True)
+        a, b = rates[name]
+        ratios = [y / x for x, y in zip(a, b)]
+        print(f"{name:20} {statistics.median(a):10.0f} {statistics.median(b):8.0f} "
+              f"{statistics.median(ratios):5.1f}x  {min(ratios):5.1f}–{max(ratios):.1f}x", flush=True)
 
 
 if __name__ == "__main__":

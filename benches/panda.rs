@@ -1,8 +1,9 @@
 //! Env steps per second on the rapier Panda tasks with random actions
 //! (resets included), on one thread and with one env per core.
 //!
-//! `cargo bench --bench panda [-- STEPS]`; `bench/panda_gym_speed.py` runs
-//! this and panda_gym in the same session and prints the ratio.
+//! `cargo bench --bench panda [-- STEPS] [ENV...] [--one-thread]`;
+//! `bench/panda_gym_speed.py` runs this and panda_gym in turn, env by env,
+//! and prints the ratios.
 
 use std::time::Instant;
 
@@ -34,20 +35,31 @@ fn run(task: Task, steps: usize, seed: u64) -> f64 {
 }
 
 fn main() {
-    let steps: usize = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(2000);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let steps: usize = args.iter().find_map(|a| a.parse().ok()).unwrap_or(2000);
+    let only: Vec<&String> = args.iter().filter(|a| a.starts_with("Panda")).collect();
+    let one_thread = args.iter().any(|a| a == "--one-thread");
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!("steps/s with random actions and resets, {steps} steps per env, {cores} core(s)");
-    println!(
-        "{:20} {:>12} {:>22}",
-        "env",
-        "one thread",
-        format!("{cores} envs, {cores} threads")
-    );
+    if one_thread {
+        println!("{:20} {:>12}", "env", "one thread");
+    } else {
+        println!(
+            "{:20} {:>12} {:>22}",
+            "env",
+            "one thread",
+            format!("{cores} envs, {cores} threads")
+        );
+    }
     for task in TASKS {
+        if !only.is_empty() && !only.iter().any(|e| *e == task.env_name()) {
+            continue;
+        }
         let one = run(task, steps, 1);
+        if one_thread {
+            println!("{:20} {:>12.0}", task.env_name(), one);
+            continue;
+        }
         let start = Instant::now();
         std::thread::scope(|s| {
             for k in 0..cores {
