@@ -341,7 +341,8 @@ pub struct TrainKnobs {
     pub warm_start_updates: Option<usize>,
     /// rlingua-plus: DAgger rounds after the warm start's cloning: the
     /// clone plays a quarter of --warm-start's episodes, the controller
-    /// labels the states it visits, and it is cloned again (default 2; 0: none)
+    /// labels the states it visits, and it is cloned again (default 2, 0 on
+    /// PandaSlide, where they hurt; 0: none)
     #[arg(long)]
     pub dagger_rounds: Option<usize>,
     /// rlingua-plus: critic-only updates after the warm start's cloning

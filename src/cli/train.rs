@@ -74,9 +74,16 @@ fn make_env(task: Task, dense: bool) -> PandaEnv {
     PandaEnv::new(task, reward, ControlMode::EndEffector)
 }
 
-/// The training configuration for `algo` with the command line's changes.
-fn config(algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConfig> {
+/// The training configuration for `algo` on `task` with the command
+/// line's changes.
+fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConfig> {
     let mut cfg = TrainConfig::for_algo(algo);
+    // On Slide the warm start's DAgger rounds cost most of the clone's
+    // success (0.00-0.03 at 10k-15k steps against 0.43-0.60 without them,
+    // BENCHMARKS.md), so they are off there unless asked for.
+    if task == Task::Slide {
+        cfg.rlingua.dagger_rounds = 0;
+    }
     cfg.steps = steps;
     cfg.seed = seed;
     cfg.eval_every = k.eval_every;
@@ -198,7 +205,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
                 a.out.display()
             );
         }
-        let cfg = config(algo, a.steps, a.seed, &a.knobs)?;
+        let cfg = config(task, algo, a.steps, a.seed, &a.knobs)?;
         (Trainer::new(cfg, &env)?, a.controller.clone())
     };
     let mut teacher = match (algo.guided(), &controller_file) {
@@ -501,7 +508,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
                 t.set_steps(x.steps.max(t.env_steps()));
                 t
             } else {
-                let cfg = config(algo, x.steps, seed, x.knobs)?;
+                let cfg = config(task, algo, x.steps, seed, x.knobs)?;
                 write_meta(&dir, task, algo, false, &cfg)?;
                 Trainer::new(cfg, &env)?
             };
@@ -658,7 +665,30 @@ fn summary_table(curves: &[(String, Vec<Curve>)], controller: f64, x: &Experimen
 
 #[cfg(test)]
 mod tests {
-    use super::aligned;
+    use super::{aligned, config, Algo, Task, TrainKnobs};
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Knobs {
+        #[command(flatten)]
+        k: TrainKnobs,
+    }
+
+    #[test]
+    fn slide_runs_without_dagger_rounds_unless_asked() {
+        let knobs = |args: &[&str]| {
+            Knobs::parse_from(std::iter::once("lingo").chain(args.iter().copied())).k
+        };
+        let rounds = |task, args: &[&str]| {
+            config(task, Algo::RlinguaPlus, 1000, 0, &knobs(args))
+                .unwrap()
+                .rlingua
+                .dagger_rounds
+        };
+        assert_eq!(rounds(Task::PickAndPlace, &[]), 2);
+        assert_eq!(rounds(Task::Slide, &[]), 0);
+        assert_eq!(rounds(Task::Slide, &["--dagger-rounds", "2"]), 2);
+    }
 
     #[test]
     fn runs_line_up_by_mark_whichever_side_of_it_their_warm_start_ends() {
