@@ -38,8 +38,8 @@ pub enum Fingers {
     Moving(f64),
     /// Closed and fixed to the hand: panda_gym's `block_gripper` (Reach,
     /// Push, Slide), where the fingers are held shut throughout. Two
-    /// fewer joints make the arm's mass matrix, most of a physics step's
-    /// cost, about a third cheaper.
+    /// fewer joints in the arm's multibody, whose mass matrix is most of
+    /// a physics step's cost, make a step 25-35% faster.
     Blocked,
 }
 
@@ -352,7 +352,6 @@ impl Scene {
         // a step's cost — so there is one, with two PGS iterations in it
         // and, while a finger touches an object, extra friction iterations
         // (see `step_physics`).
-
         let params = IntegrationParameters {
             dt: PHYSICS_DT as f32,
             normalized_allowed_linear_error: 0.0002,
@@ -550,12 +549,6 @@ impl Scene {
     }
 }
 
-/// A body's mass with the inertia of a solid box of these half-extents,
-/// centred on the body's origin.
-///
-/// `additional_mass` alone would leave the inertia at zero (the colliders
-/// have zero density), and a point-mass hand on joint 7 makes the wrist
-/// blow up when the hand is pressed into an object.
 /// A finger's collider in its own frame (origin on the pad at the grasp
 /// point's height): the convex hull of the profile's sections, its back
 /// toward `side` along y.
@@ -576,6 +569,12 @@ fn finger_collider(profile: &[FingerSection], side: f64, grasp_offset: f64) -> C
     ColliderBuilder::convex_hull(&points).expect("the finger profile spans a solid")
 }
 
+/// A body's mass with the inertia of a solid box of these half-extents,
+/// centred on the body's origin.
+///
+/// `additional_mass` alone would leave the inertia at zero (the colliders
+/// have zero density), and a point-mass hand on joint 7 makes the wrist
+/// blow up when the hand is pressed into an object.
 fn box_mass(mass: f64, half: [f64; 3]) -> MassProperties {
     let [a, b, c] = half.map(|x| x * x);
     let inertia = vector![b + c, a + c, a + b] * (mass / 3.0);
