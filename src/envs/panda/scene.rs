@@ -30,6 +30,11 @@ const GRAVITY_SCALE: f32 = 0.0;
 /// Friction-only solver iterations while a finger touches an object.
 const GRASP_FRICTION_ITERATIONS: usize = 8;
 
+/// How near its limit (rad, or m for a finger) a joint must be for the
+/// limit to be enabled for the next physics step; far more than the error
+/// of reading the joint's position back from the bodies' poses.
+const LIMIT_MARGIN: f64 = 1e-3;
+
 /// How the fingers are simulated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fingers {
@@ -399,6 +404,7 @@ impl Scene {
         } else {
             0
         };
+        self.enable_limits_where_reached();
         self.pipeline.step(
             &self.gravity,
             &self.params,
@@ -414,6 +420,40 @@ impl Scene {
             &(),
             &(),
         );
+    }
+
+    /// Enable each joint's limit only while the joint is at it.
+    ///
+    /// rapier builds a limit constraint for every limited axis at every
+    /// physics step, each with a solve against the multibody's mass
+    /// matrix, although the constraint can push only once the joint is
+    /// already past its limit (its impulse bounds are zero otherwise).
+    /// Building it only near the limit gives the same motion: a sixth of
+    /// PickAndPlace's step time goes otherwise.
+    fn enable_limits_where_reached(&mut self) {
+        let near = |x: f64, [lo, hi]: [f64; 2]| x < lo + LIMIT_MARGIN || x > hi - LIMIT_MARGIN;
+        let q = self.joint_angles();
+        for (i, h) in self.arm_joints.iter().enumerate() {
+            let j = &self.model.joints[i];
+            let on = near(q[i], [j.lower, j.upper]);
+            set_limit(
+                &mut self.multibody_joints,
+                *h,
+                JointAxis::AngX,
+                on.then_some([j.lower, j.upper]),
+            );
+        }
+        for k in 0..self.finger_joints.len() {
+            let travel = [0.0, self.model.hand.finger_travel];
+            let on = near(self.finger_opening(k), travel);
+            let h = self.finger_joints[k];
+            set_limit(
+                &mut self.multibody_joints,
+                h,
+                JointAxis::LinX,
+                on.then_some(travel),
+            );
+        }
     }
 
     fn fingers_touch_an_object(&self) -> bool {
@@ -487,13 +527,16 @@ impl Scene {
     /// The distance between the fingers (m; 0 when they are blocked).
     pub fn finger_width(&self) -> f64 {
         (0..self.fingers.len())
-            .map(|k| {
-                let (f1, f2) = &self.finger_frames[k];
-                let a = self.body(self.hand).position() * f1;
-                let b = self.body(self.fingers[k]).position() * f2;
-                (a.inverse() * b).translation.vector.x as f64
-            })
+            .map(|k| self.finger_opening(k))
             .sum()
+    }
+
+    /// How far finger `k` has slid out from the middle (m).
+    fn finger_opening(&self, k: usize) -> f64 {
+        let (f1, f2) = &self.finger_frames[k];
+        let a = self.body(self.hand).position() * f1;
+        let b = self.body(self.fingers[k]).position() * f2;
+        (a.inverse() * b).translation.vector.x as f64
     }
 
     /// The grasp point's world position and velocity.
@@ -552,6 +595,23 @@ impl Scene {
 /// A finger's collider in its own frame (origin on the pad at the grasp
 /// point's height): the convex hull of the profile's sections, its back
 /// toward `side` along y.
+/// Enable (`Some`) or disable a joint's limit on one axis.
+fn set_limit(
+    joints: &mut MultibodyJointSet,
+    h: MultibodyJointHandle,
+    axis: JointAxis,
+    limits: Option<[f64; 2]>,
+) {
+    if let Some(l) = joints.get_mut(h).and_then(|(mb, link)| mb.link_mut(link)) {
+        match limits {
+            Some([lo, hi]) => {
+                l.joint.data.set_limits(axis, [lo as f32, hi as f32]);
+            }
+            None => l.joint.data.limit_axes.remove(axis.into()),
+        }
+    }
+}
+
 fn finger_collider(profile: &[FingerSection], side: f64, grasp_offset: f64) -> ColliderBuilder {
     let points: Vec<Point<f32>> = profile
         .iter()
