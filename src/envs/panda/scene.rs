@@ -96,7 +96,10 @@ pub struct Scene {
     base: RigidBodyHandle,
     links: [RigidBodyHandle; 7],
     arm_joints: [MultibodyJointHandle; 7],
+    /// Link 7, which carries the hand.
     hand: RigidBodyHandle,
+    /// The hand's frame on link 7.
+    flange: Isometry<f32>,
     /// The finger bodies (empty when blocked: they are part of the hand).
     fingers: Vec<RigidBodyHandle>,
     finger_joints: Vec<MultibodyJointHandle>,
@@ -223,32 +226,35 @@ impl Scene {
             parent = link;
         }
 
-        // The hand, fixed to the flange.
+        // The hand is rigid on the flange, so it is part of link 7's body
+        // rather than a body of its own: every link of the multibody costs
+        // a share of the mass matrix, each physics step. Link 7 keeps its
+        // point mass where rapier put it (the middle of its capsule: the
+        // colliders have zero density) and gains the hand's.
         let h = &m.hand;
-        let hand = bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .additional_mass_properties(box_mass(h.mass, h.half_extents))
-                .gravity_scale(GRAVITY_SCALE),
+        let hand = links[6];
+        let flange = iso32(&Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, m.flange_d),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), m.hand_yaw),
+        ));
+        let link7 = MassProperties::new(
+            point![0.0, 0.0, (m.flange_d / 2.0) as f32],
+            m.joints[6].mass as f32,
+            Vector::zeros(),
         );
+        let hand_mass = box_mass(h.mass, h.half_extents).transform_by(&flange);
+        bodies[hand].set_additional_mass_properties(link7 + hand_mass, false);
         colliders.insert_with_parent(
             ColliderBuilder::cuboid(
                 h.half_extents[0] as f32,
                 h.half_extents[1] as f32,
                 h.half_extents[2] as f32,
             )
-            .translation(vector![0.0, 0.0, h.centre_z as f32])
+            .position(flange * Translation::new(0.0, 0.0, h.centre_z as f32))
             .density(0.0),
             hand,
             &mut bodies,
         );
-        let flange = Isometry3::from_parts(
-            Translation3::new(0.0, 0.0, m.flange_d),
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), m.hand_yaw),
-        );
-        let fixed = GenericJointBuilder::new(JointAxesMask::LOCKED_FIXED_AXES)
-            .local_frame1(iso32(&flange))
-            .build();
-        mb.insert(links[6], hand, fixed, true).expect("a tree");
 
         // Two fingers sliding along the hand's y axis, each opening by
         // half the width, or fixed to the hand when blocked.
@@ -263,9 +269,9 @@ impl Scene {
             )
             .mass(h.finger_mass as f32);
             if blocked {
-                let at = Translation3::new(0.0, 0.0, m.grasp_offset as f32);
+                let at = flange * Translation::new(0.0, 0.0, m.grasp_offset as f32);
                 finger_colliders.push(colliders.insert_with_parent(
-                    shape.position(at.into()),
+                    shape.position(at),
                     hand,
                     &mut bodies,
                 ));
@@ -286,7 +292,7 @@ impl Scene {
             );
             let f1 = Isometry3::from_parts(Translation3::new(0.0, 0.0, m.grasp_offset), slide);
             let f2 = Isometry3::from_parts(Translation3::identity(), slide);
-            let (f1, f2) = (iso32(&f1), iso32(&f2));
+            let (f1, f2) = (flange * iso32(&f1), iso32(&f2));
             finger_frames[k] = (f1, f2);
             let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
                 .local_frame1(f1)
@@ -384,6 +390,7 @@ impl Scene {
             links,
             arm_joints: arm_joints.try_into().expect("seven joints"),
             hand,
+            flange,
             fingers,
             finger_joints,
             finger_colliders,
@@ -542,7 +549,7 @@ impl Scene {
     /// The grasp point's world position and velocity.
     pub fn grasp_point(&self) -> (Vector3<f64>, Vector3<f64>) {
         let hand = self.body(self.hand);
-        let p = hand.position() * point![0.0, 0.0, self.model.grasp_offset as f32];
+        let p = hand.position() * self.flange * point![0.0, 0.0, self.model.grasp_offset as f32];
         let v = hand.velocity_at_point(&p);
         (p.coords.cast(), v.cast())
     }
