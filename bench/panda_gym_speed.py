@@ -1,6 +1,7 @@
 """Env steps per second with random actions (resets included), one thread:
 panda_gym 3 on PyBullet and lingo on rapier, measured in the same run,
-with the ratio.
+with the ratio. lingo is built with the `release-lto` profile (see
+Cargo.toml), the first run's build takes about 5 minutes.
 
 The two are measured in turn, env by env, and the whole round is repeated
 (`--rounds`), so a change in the machine's load between measurements
@@ -44,7 +45,8 @@ def panda_gym_rate(name, steps):
 
 def lingo_rate(name, steps):
     out = subprocess.run(
-        ["cargo", "bench", "--quiet", "--bench", "panda", "--", str(steps), name, "--one-thread"],
+        ["cargo", "bench", "--quiet", "--profile", "release-lto", "--bench", "panda", "--",
+         str(steps), name, "--one-thread"],
         cwd=ROOT, check=True, capture_output=True, text=True,
     ).stdout
     return float(re.search(rf"^{name}\s+(\d+)", out, re.M).group(1))
@@ -60,13 +62,13 @@ def main():
         for name in ENVS:
             rates[name][0].append(panda_gym_rate(name, args.steps))
             rates[name][1].append(lingo_rate(name, args.steps))
-    print(f"{'env':20} {'panda_gym':>10} {'lingo':>8} {'ratio':>6}  {'ratio range':>12}   "
+    print(f"{'env':20} {'panda_gym':>10} {'lingo':>8} {'ratio':>6}  {'ratio range':>13}   "
           f"(steps/s, one thread, medians of {args.rounds} rounds)")
     for name in ENVS:
         a, b = rates[name]
         ratios = [y / x for x, y in zip(a, b)]
         print(f"{name:20} {statistics.median(a):10.0f} {statistics.median(b):8.0f} "
-              f"{statistics.median(ratios):5.1f}x  {min(ratios):5.1f}–{max(ratios):.1f}x", flush=True)
+              f"{statistics.median(ratios):5.2f}x  {min(ratios):5.2f}–{max(ratios):.2f}x", flush=True)
 
 
 if __name__ == "__main__":
