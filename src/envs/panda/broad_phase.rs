@@ -18,8 +18,9 @@ use rapier3d::prelude::*;
 /// All-pairs broad phase for scenes of a few dozen colliders.
 #[derive(Default)]
 pub struct AllPairs {
-    /// Each live collider's loosened box, by handle index.
-    boxes: Vec<Option<(ColliderHandle, Aabb)>>,
+    /// Each live collider's loosened box and collision groups, by handle
+    /// index.
+    boxes: Vec<Option<(ColliderHandle, Aabb, InteractionGroups)>>,
     /// Whether the pair (i, j), i < j, has been reported to the narrow
     /// phase and not removed since: row i, column j of a square matrix
     /// as wide as `boxes`.
@@ -100,22 +101,24 @@ impl BroadPhase for AllPairs {
             }
             let i = index(*h) as usize;
             self.grow_to(i);
-            self.boxes[i] = Some((*h, aabb));
+            self.boxes[i] = Some((*h, aabb, co.collision_groups()));
             moved.push(i);
         }
 
         let n = self.width();
         for &i in &moved {
-            let Some((hi, bi)) = self.boxes[i] else {
+            let Some((hi, bi, gi)) = self.boxes[i] else {
                 continue;
             };
             for (j, slot) in self.boxes.iter().enumerate() {
-                let Some((hj, bj)) = slot else { continue };
+                let Some((hj, bj, gj)) = slot else { continue };
                 if i == j {
                     continue;
                 }
                 let cell = i.min(j) * n + i.max(j);
-                let overlap = bi.intersects(bj);
+                // Pairs whose groups exclude each other never reach the
+                // narrow phase, which would only drop them again.
+                let overlap = gi.test(*gj) && bi.intersects(bj);
                 if overlap != self.paired[cell] {
                     self.paired[cell] = overlap;
                     let pair = ColliderPair::new(hi, *hj);
@@ -180,5 +183,35 @@ mod tests {
         bp.update(0.01, 0.0, &mut colliders, &bodies, &[b], &[], &mut events);
         assert_eq!(events.len(), 1);
         assert!(matches!(events[0], BroadPhasePairEvent::DeletePair(_)));
+    }
+
+    #[test]
+    fn pairs_whose_groups_exclude_each_other_are_not_reported() {
+        let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
+        let robot = InteractionGroups::new(Group::GROUP_1, Group::ALL.difference(Group::GROUP_1));
+        let a = ball_at(&mut bodies, &mut colliders, 0.0);
+        let b = ball_at(&mut bodies, &mut colliders, 0.5);
+        let c = ball_at(&mut bodies, &mut colliders, 0.9);
+        colliders[a].set_collision_groups(robot);
+        colliders[b].set_collision_groups(robot);
+        let mut bp = AllPairs::new();
+        let mut events = Vec::new();
+        bp.update(
+            0.01,
+            0.0,
+            &mut colliders,
+            &bodies,
+            &[a, b, c],
+            &[],
+            &mut events,
+        );
+        let pairs: Vec<_> = events
+            .iter()
+            .map(|e| match e {
+                BroadPhasePairEvent::AddPair(p) => (p.collider1, p.collider2),
+                BroadPhasePairEvent::DeletePair(_) => panic!("nothing to delete"),
+            })
+            .collect();
+        assert_eq!(pairs, vec![(a, c), (b, c)], "a and b are both robot");
     }
 }

@@ -35,6 +35,12 @@ const GRASP_FRICTION_ITERATIONS: usize = 8;
 /// of reading the joint's position back from the bodies' poses.
 const LIMIT_MARGIN: f64 = 1e-3;
 
+/// The robot's colliders touch everything but each other (they are one
+/// multibody, whose self-contacts are off anyway); saying so in their
+/// groups lets the broad phase drop those pairs before the narrow phase.
+const ROBOT: InteractionGroups =
+    InteractionGroups::new(Group::GROUP_1, Group::ALL.difference(Group::GROUP_1));
+
 /// How the fingers are simulated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fingers {
@@ -196,11 +202,14 @@ impl Scene {
                     point![to.x as f32, to.y as f32, to.z as f32],
                     j.radius as f32,
                 )
-                .density(0.0);
+                .density(0.0)
+                .collision_groups(ROBOT);
                 colliders.insert_with_parent(c, link, &mut bodies);
             } else {
                 colliders.insert_with_parent(
-                    ColliderBuilder::ball(j.radius as f32).density(0.0),
+                    ColliderBuilder::ball(j.radius as f32)
+                        .density(0.0)
+                        .collision_groups(ROBOT),
                     link,
                     &mut bodies,
                 );
@@ -251,7 +260,8 @@ impl Scene {
                 h.half_extents[2] as f32,
             )
             .position(flange * Translation::new(0.0, 0.0, h.centre_z as f32))
-            .density(0.0),
+            .density(0.0)
+            .collision_groups(ROBOT),
             hand,
             &mut bodies,
         );
@@ -267,7 +277,8 @@ impl Scene {
                 finger_collider(&h.finger_profile, *side, m.grasp_offset),
                 h.finger_friction,
             )
-            .mass(h.finger_mass as f32);
+            .mass(h.finger_mass as f32)
+            .collision_groups(ROBOT);
             if blocked {
                 let at = flange * Translation::new(0.0, 0.0, m.grasp_offset as f32);
                 finger_colliders.push(colliders.insert_with_parent(
