@@ -112,6 +112,45 @@ fn per_episode_mixing_hands_whole_episodes_to_the_controller() {
     assert!(last.llm_transitions > 0 && last.rl_transitions > 0);
 }
 
+/// Warm-start demonstrations only: where did the controller's 12
+/// episodes (20 steps each) go?
+fn demonstration_routing(imitate_successes: bool, teacher: &mut dyn Teacher) -> (usize, usize) {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 0);
+    cfg.rlingua.warm_start_episodes = 12;
+    cfg.rlingua.warm_start_updates = 10;
+    cfg.rlingua.dagger_rounds = 0;
+    cfg.rlingua.warm_start_critic_updates = 0;
+    cfg.rlingua.imitate_successes = imitate_successes;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    t.run(&mut env, Some(teacher), &mut go).unwrap();
+    let first = &t.history()[0];
+    (first.llm_transitions, first.rl_transitions)
+}
+
+#[test]
+fn imitating_successes_sends_failed_controller_episodes_to_r_rl() {
+    // Full speed away from the goal: every episode fails.
+    let mut away = |obs: &Observation, action: &mut [f64]| {
+        action[0] = -(obs.desired_goal[0] - obs.observation[0]).signum();
+        Ok(())
+    };
+    assert_eq!(demonstration_routing(true, &mut away), (0, 240));
+    assert_eq!(demonstration_routing(false, &mut away), (240, 0));
+    // Every episode of the optimal controller succeeds, and is imitated.
+    let mut best = toward;
+    assert_eq!(demonstration_routing(true, &mut best), (240, 0));
+}
+
+#[test]
+fn imitating_successes_needs_per_episode_mixing() {
+    let mut cfg = small(Algo::RlinguaPlus, 100);
+    cfg.rlingua.imitate_successes = true;
+    cfg.rlingua.mixing = Mixing::Step;
+    let err = cfg.validate().unwrap_err();
+    assert!(err.contains("--mix episode"), "{err}");
+}
+
 #[test]
 fn the_imitation_term_pulls_the_actor_to_the_controller() {
     // With only the imitation term's warm start, the actor copies the

@@ -345,6 +345,10 @@ pub struct TrainKnobs {
     /// PandaSlide, where they hurt; 0: none)
     #[arg(long)]
     pub dagger_rounds: Option<usize>,
+    /// rlingua-plus: imitate only the controller's episodes that reach the
+    /// goal; the failed ones train the critics only (default off).
+    #[arg(long)]
+    pub imitate_successes: Option<bool>,
     /// rlingua-plus: critic-only updates after the warm start's cloning
     /// (default 10000; 0: none).
     #[arg(long)]

@@ -132,6 +132,9 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
     if let Some(v) = k.dagger_rounds {
         r.dagger_rounds = v;
     }
+    if let Some(v) = k.imitate_successes {
+        r.imitate_successes = v;
+    }
     if let Some(v) = k.warm_start_critic_updates {
         r.warm_start_critic_updates = v;
     }
@@ -154,9 +157,10 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
             || k.warm_start.is_some()
             || k.warm_start_updates.is_some()
             || k.dagger_rounds.is_some()
+            || k.imitate_successes.is_some()
             || k.warm_start_critic_updates.is_some())
     {
-        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;

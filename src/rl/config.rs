@@ -91,6 +91,13 @@ pub struct RlinguaConfig {
     /// 0: from the start), once the critics have something to say.
     #[serde(default)]
     pub q_filter_from: u64,
+    /// Imitate only the controller's episodes that reach the goal (with
+    /// [`Mixing::Episode`]); the ones that fail go to R_RL, where they
+    /// still train the critics. An imperfect controller's failures are
+    /// systematic (on Push: circling between two branches, or pushing the
+    /// cube off the table), and imitating them teaches them.
+    #[serde(default)]
+    pub imitate_successes: bool,
 }
 
 impl RlinguaConfig {
@@ -111,6 +118,7 @@ impl RlinguaConfig {
             clip_q: false,
             imitation_decay: false,
             q_filter_from: 0,
+            imitate_successes: false,
         }
     }
 
@@ -268,6 +276,10 @@ impl TrainConfig {
             (
                 matches!(r.mixing, Mixing::Segment(0)),
                 "segments must be at least one step",
+            ),
+            (
+                r.imitate_successes && r.mixing != Mixing::Episode,
+                "imitating successes only needs the controller chosen per episode (--mix episode)",
             ),
             (self.eval_every == 0, "eval-every must be positive"),
             (self.buffer_size == 0, "the buffer needs room"),

@@ -126,6 +126,51 @@ struct Scratch {
     action32: Vec<f32>,
     label: Vec<f64>,
     label32: Vec<f32>,
+    /// The controller's transitions of the running episode, held until
+    /// its end with `imitate_successes`.
+    held: Held,
+}
+
+/// Transitions held back until their episode's outcome is known.
+#[derive(Clone, Debug, Default)]
+struct Held {
+    obs: Vec<f32>,
+    act: Vec<f32>,
+    next_obs: Vec<f32>,
+    rew: Vec<f32>,
+    done: Vec<bool>,
+}
+
+impl Held {
+    fn push(&mut self, obs: &[f32], act: &[f32], rew: f32, next_obs: &[f32], done: bool) {
+        self.obs.extend_from_slice(obs);
+        self.act.extend_from_slice(act);
+        self.next_obs.extend_from_slice(next_obs);
+        self.rew.push(rew);
+        self.done.push(done);
+    }
+
+    /// Move everything held into `buffer`, in order.
+    fn release_into(&mut self, buffer: &mut ReplayBuffer) {
+        let n = self.rew.len();
+        if n > 0 {
+            let (od, ad) = (self.obs.len() / n, self.act.len() / n);
+            for i in 0..n {
+                buffer.push(
+                    &self.obs[i * od..(i + 1) * od],
+                    &self.act[i * ad..(i + 1) * ad],
+                    self.rew[i],
+                    &self.next_obs[i * od..(i + 1) * od],
+                    self.done[i],
+                );
+            }
+        }
+        self.obs.clear();
+        self.act.clear();
+        self.next_obs.clear();
+        self.rew.clear();
+        self.done.clear();
+    }
 }
 
 /// How an episode is played.
@@ -365,6 +410,7 @@ impl Trainer {
         let mut use_teacher = false;
         let mut success = false;
         let guided = self.cfg.algo.guided();
+        let hold = self.cfg.algo == Algo::RlinguaPlus && self.cfg.rlingua.imitate_successes;
         for t in 0.. {
             if guided && mode != Rollout::Dagger {
                 use_teacher = mode == Rollout::Demonstrate
@@ -419,18 +465,17 @@ impl Trainer {
             for (d, a) in s.action32.iter_mut().zip(&s.action) {
                 *d = *a as f32;
             }
-            let buffer = if from_teacher {
-                &mut self.llm
+            let reward = step.reward as f32;
+            if from_teacher && hold {
+                s.held
+                    .push(&s.x, &s.action32, reward, &s.nx, step.terminated);
+            } else if from_teacher {
+                self.llm
+                    .push(&s.x, &s.action32, reward, &s.nx, step.terminated);
             } else {
-                &mut self.rl
-            };
-            buffer.push(
-                &s.x,
-                &s.action32,
-                step.reward as f32,
-                &s.nx,
-                step.terminated,
-            );
+                self.rl
+                    .push(&s.x, &s.action32, reward, &s.nx, step.terminated);
+            }
             self.env_steps += 1;
             if mode == Rollout::Train && self.env_steps > self.cfg.learning_starts {
                 self.train_step(env, &mut s)?;
@@ -442,6 +487,10 @@ impl Trainer {
             obs = step.obs;
             std::mem::swap(&mut s.x, &mut s.nx);
         }
+        // Only whole controller episodes are held (the mixing is per
+        // episode), so each buffer still gets an episode in order.
+        s.held
+            .release_into(if success { &mut self.llm } else { &mut self.rl });
         self.rl.end_episode();
         self.llm.end_episode();
         self.labels.end_episode();
