@@ -153,8 +153,8 @@ impl Held {
     /// Move everything held into `buffer`, in order.
     fn release_into(&mut self, buffer: &mut ReplayBuffer) {
         let n = self.rew.len();
-        if n > 0 {
-            let (od, ad) = (self.obs.len() / n, self.act.len() / n);
+        if let (Some(od), Some(ad)) = (self.obs.len().checked_div(n), self.act.len().checked_div(n))
+        {
             for i in 0..n {
                 buffer.push(
                     &self.obs[i * od..(i + 1) * od],
