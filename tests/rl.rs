@@ -152,6 +152,21 @@ fn imitating_successes_needs_per_episode_mixing() {
 }
 
 #[test]
+fn gradient_steps_run_that_many_updates_per_environment_step() {
+    let mut env = PointEnv::default();
+    let mut updates = Vec::new();
+    for k in [1, 3] {
+        let mut cfg = small(Algo::Td3, 300);
+        cfg.gradient_steps = k;
+        let mut t = Trainer::new(cfg, &env).unwrap();
+        t.run(&mut env, None, &mut go).unwrap();
+        updates.push(t.history().last().unwrap().counters.updates);
+    }
+    assert!(updates[0] > 0);
+    assert_eq!(updates[1], 3 * updates[0]);
+}
+
+#[test]
 fn the_imitation_term_pulls_the_actor_to_the_controller() {
     // With only the imitation term's warm start, the actor copies the
     // controller on the point task.

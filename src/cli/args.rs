@@ -367,6 +367,10 @@ pub struct TrainKnobs {
     /// (default 0.1).
     #[arg(long, value_name = "SIGMA", allow_negative_numbers = true)]
     pub exploration_noise: Option<f32>,
+    /// Gradient updates per environment step (default 1, as
+    /// stable-baselines3).
+    #[arg(long, value_name = "N")]
+    pub gradient_steps: Option<usize>,
     /// Discount (default: 0.99 for td3, 0.975 for rlingua).
     #[arg(long)]
     pub gamma: Option<f32>,

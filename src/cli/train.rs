@@ -100,6 +100,9 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
     if let Some(v) = k.exploration_noise {
         cfg.exploration_noise = v;
     }
+    if let Some(v) = k.gradient_steps {
+        cfg.gradient_steps = v;
+    }
     let r = &mut cfg.rlingua;
     if let Some(v) = k.mix {
         r.mixing = v;

@@ -176,6 +176,10 @@ impl RlinguaConfig {
     }
 }
 
+fn one() -> usize {
+    1
+}
+
 /// A whole training run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainConfig {
@@ -191,6 +195,10 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Steps of uniformly random actions before learning starts.
     pub learning_starts: u64,
+    /// Gradient updates per environment step after that
+    /// (stable-baselines3's `gradient_steps`; its default is 1).
+    #[serde(default = "one")]
+    pub gradient_steps: usize,
     /// Standard deviation of the Gaussian exploration noise.
     pub exploration_noise: f32,
     /// Replay buffer capacity (each buffer).
@@ -222,6 +230,7 @@ impl TrainConfig {
             steps: 100_000,
             seed: 0,
             learning_starts: 100,
+            gradient_steps: 1,
             exploration_noise: 0.1,
             buffer_size: 1_000_000,
             her: false,
@@ -282,6 +291,10 @@ impl TrainConfig {
                 "imitating successes only needs the controller chosen per episode (--mix episode)",
             ),
             (self.eval_every == 0, "eval-every must be positive"),
+            (
+                self.gradient_steps == 0,
+                "gradient steps must be at least 1",
+            ),
             (self.buffer_size == 0, "the buffer needs room"),
             (
                 !self.exploration_noise.is_finite() || self.exploration_noise < 0.0,

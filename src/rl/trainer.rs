@@ -478,7 +478,9 @@ impl Trainer {
             }
             self.env_steps += 1;
             if mode == Rollout::Train && self.env_steps > self.cfg.learning_starts {
-                self.train_step(env, &mut s)?;
+                for _ in 0..self.cfg.gradient_steps {
+                    self.train_step(env, &mut s)?;
+                }
             }
             if step.terminated || step.truncated {
                 success = step.info.is_success;
