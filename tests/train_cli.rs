@@ -115,7 +115,17 @@ fn train_writes_the_run_resumes_it_and_eval_reads_it() {
     );
     let resumed = metrics_rows(&dir);
     assert_eq!(&resumed[..2], &rows[..2], "earlier evaluations are kept");
-    assert!(resumed.last().unwrap().starts_with("25"), "{resumed:?}");
+    // The run stops at the end of the episode that reaches step 250
+    // (Reach episodes last at most 50 steps).
+    let last_step: u64 = resumed
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((250..300).contains(&last_step), "{resumed:?}");
 
     let ckpt = dir.join("checkpoint.ckpt").display().to_string();
     let eval = lingo(&["eval", "--checkpoint", &ckpt, "--episodes", "3"]);
