@@ -142,6 +142,18 @@ mod tests {
         colliders.insert_with_parent(ColliderBuilder::ball(0.5), b, bodies)
     }
 
+    /// The events of one update in which `moved` moved.
+    fn update(
+        bp: &mut AllPairs,
+        colliders: &mut ColliderSet,
+        bodies: &RigidBodySet,
+        moved: &[ColliderHandle],
+    ) -> Vec<BroadPhasePairEvent> {
+        let mut events = Vec::new();
+        bp.update(0.01, 0.0, colliders, bodies, moved, &[], &mut events);
+        events
+    }
+
     #[test]
     fn pairs_are_added_once_and_deleted_when_boxes_part() {
         let (mut bodies, mut colliders) = (RigidBodySet::new(), ColliderSet::new());
@@ -149,38 +161,20 @@ mod tests {
         let b = ball_at(&mut bodies, &mut colliders, 0.9);
         let far = ball_at(&mut bodies, &mut colliders, 5.0);
         let mut bp = AllPairs::new();
-        let mut events = Vec::new();
-        bp.update(
-            0.01,
-            0.0,
-            &mut colliders,
-            &bodies,
-            &[a, b, far],
-            &[],
-            &mut events,
-        );
+        let events = update(&mut bp, &mut colliders, &bodies, &[a, b, far]);
         assert_eq!(events.len(), 1, "only a and b overlap");
         assert!(
             matches!(events[0], BroadPhasePairEvent::AddPair(p) if p.collider1 == a && p.collider2 == b)
         );
 
-        events.clear();
-        bp.update(
-            0.01,
-            0.0,
-            &mut colliders,
-            &bodies,
-            &[a, b],
-            &[],
-            &mut events,
-        );
+        let events = update(&mut bp, &mut colliders, &bodies, &[a, b]);
         assert!(events.is_empty(), "no repeated events");
 
         let body = colliders[b].parent().unwrap();
         bodies[body].set_translation(vector![3.0, 0.0, 0.0], true);
         let pos = *bodies[body].position();
         colliders[b].set_position(pos);
-        bp.update(0.01, 0.0, &mut colliders, &bodies, &[b], &[], &mut events);
+        let events = update(&mut bp, &mut colliders, &bodies, &[b]);
         assert_eq!(events.len(), 1);
         assert!(matches!(events[0], BroadPhasePairEvent::DeletePair(_)));
     }
@@ -195,16 +189,7 @@ mod tests {
         colliders[a].set_collision_groups(robot);
         colliders[b].set_collision_groups(robot);
         let mut bp = AllPairs::new();
-        let mut events = Vec::new();
-        bp.update(
-            0.01,
-            0.0,
-            &mut colliders,
-            &bodies,
-            &[a, b, c],
-            &[],
-            &mut events,
-        );
+        let events = update(&mut bp, &mut colliders, &bodies, &[a, b, c]);
         let pairs: Vec<_> = events
             .iter()
             .map(|e| match e {
