@@ -24,6 +24,18 @@ fn small(algo: Algo, steps: u64) -> TrainConfig {
     cfg
 }
 
+/// RLingua-plus on the point task with only the warm start's stages
+/// asked for: `episodes` demonstrations, `updates` cloning updates,
+/// `dagger` DAgger rounds, no critic-only updates and no training steps.
+fn warm_start_only(episodes: usize, updates: usize, dagger: usize) -> TrainConfig {
+    let mut cfg = small(Algo::RlinguaPlus, 0);
+    cfg.rlingua.warm_start_episodes = episodes;
+    cfg.rlingua.warm_start_updates = updates;
+    cfg.rlingua.dagger_rounds = dagger;
+    cfg.rlingua.warm_start_critic_updates = 0;
+    cfg
+}
+
 fn go(_: &Trainer, _: Event) -> ControlFlow<()> {
     ControlFlow::Continue(())
 }
@@ -116,11 +128,7 @@ fn per_episode_mixing_hands_whole_episodes_to_the_controller() {
 /// episodes (20 steps each) go?
 fn demonstration_routing(imitate_successes: bool, teacher: &mut dyn Teacher) -> (usize, usize) {
     let mut env = PointEnv::default();
-    let mut cfg = small(Algo::RlinguaPlus, 0);
-    cfg.rlingua.warm_start_episodes = 12;
-    cfg.rlingua.warm_start_updates = 10;
-    cfg.rlingua.dagger_rounds = 0;
-    cfg.rlingua.warm_start_critic_updates = 0;
+    let mut cfg = warm_start_only(12, 10, 0);
     cfg.rlingua.imitate_successes = imitate_successes;
     let mut t = Trainer::new(cfg, &env).unwrap();
     t.run(&mut env, Some(teacher), &mut go).unwrap();
@@ -171,11 +179,7 @@ fn the_imitation_term_pulls_the_actor_to_the_controller() {
     // With only the imitation term's warm start, the actor copies the
     // controller on the point task.
     let mut env = PointEnv::default();
-    let mut cfg = small(Algo::RlinguaPlus, 0);
-    cfg.rlingua.warm_start_episodes = 30;
-    cfg.rlingua.warm_start_updates = 1500;
-    cfg.rlingua.dagger_rounds = 0;
-    cfg.rlingua.warm_start_critic_updates = 0;
+    let mut cfg = warm_start_only(30, 1500, 0);
     cfg.eval_episodes = 20;
     let mut t = Trainer::new(cfg, &env).unwrap();
     let mut teacher = toward;
@@ -196,11 +200,7 @@ fn the_imitation_term_pulls_the_actor_to_the_controller() {
 #[test]
 fn dagger_rounds_play_the_clone_and_let_the_controller_label_its_states() {
     let mut env = PointEnv::default();
-    let mut cfg = small(Algo::RlinguaPlus, 0);
-    cfg.rlingua.warm_start_episodes = 8;
-    cfg.rlingua.warm_start_updates = 200;
-    cfg.rlingua.dagger_rounds = 2;
-    cfg.rlingua.warm_start_critic_updates = 0;
+    let cfg = warm_start_only(8, 200, 2);
     let mut t = Trainer::new(cfg, &env).unwrap();
     let mut labelled = 0;
     let mut teacher = |obs: &Observation, action: &mut [f64]| {

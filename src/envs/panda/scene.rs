@@ -446,8 +446,8 @@ impl Scene {
     /// physics step, each with a solve against the multibody's mass
     /// matrix, although the constraint can push only once the joint is
     /// already past its limit (its impulse bounds are zero otherwise).
-    /// Building it only near the limit gives the same motion: a sixth of
-    /// PickAndPlace's step time goes otherwise.
+    /// Building it only near the limit gives the same motion, and about
+    /// 5% more PickAndPlace steps per second.
     fn enable_limits_where_reached(&mut self) {
         let near = |x: f64, [lo, hi]: [f64; 2]| x < lo + LIMIT_MARGIN || x > hi - LIMIT_MARGIN;
         let q = self.joint_angles();
