@@ -88,6 +88,7 @@ fn random_batch(rng: &mut ChaCha8Rng) -> Batch {
         rew: v(BATCH),
         next_obs: v(BATCH * OBS),
         done: vec![0.0; BATCH],
+        ..Batch::default()
     }
 }
 

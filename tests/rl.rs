@@ -222,6 +222,70 @@ fn dagger_rounds_play_the_clone_and_let_the_controller_label_its_states() {
     assert_eq!(labelled, demo + dagger);
 }
 
+/// Half speed toward the goal: a controller that succeeds, slowly.
+fn halfway(obs: &Observation, action: &mut [f64]) -> Result<(), TeacherError> {
+    toward(obs, action)?;
+    action[0] *= 0.5;
+    Ok(())
+}
+
+#[test]
+fn a_residual_policy_starts_as_its_controller_and_clones_nothing() {
+    let mut env = PointEnv::default();
+    let mut cfg = warm_start_only(8, 200, 2);
+    cfg.rlingua.residual = true;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut teacher = halfway;
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let first = &t.history()[0];
+    let controller = evaluate_with(&mut env, 10, &mut halfway);
+    // The actor's correction starts at exactly zero.
+    assert_eq!(first.mean_return, controller.mean_return);
+    assert_eq!(first.success, controller.success);
+    // The demonstrations are played; no cloning, so no DAgger rounds.
+    assert_eq!(t.env_steps(), 8 * 20);
+    assert_eq!(first.rl_transitions, 0);
+    assert_eq!(t.labelled_states(), 0);
+}
+
+#[test]
+fn a_residual_policy_learns_to_correct_a_slow_controller() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 3000);
+    cfg.rlingua.residual = true;
+    cfg.rlingua.imitation = 0.0;
+    cfg.rlingua.warm_start_episodes = 10;
+    cfg.rlingua.warm_start_critic_updates = 500;
+    cfg.eval_every = 3000;
+    cfg.eval_episodes = 20;
+    cfg.seed = 1;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut teacher = halfway;
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let (start, end) = (&t.history()[0], t.history().last().unwrap());
+    let optimal: f64 = (0..20)
+        .map(|k| PointEnv::optimal_return(EVAL_SEED_BASE + k))
+        .sum::<f64>()
+        / 20.0;
+    assert!(
+        end.mean_return > start.mean_return + 0.5 * (optimal - start.mean_return),
+        "controller {:.3}, learned {:.3}, optimal {optimal:.3}",
+        start.mean_return,
+        end.mean_return
+    );
+    // Evaluating it needs the controller it corrects.
+    assert_eq!(t.evaluate(&mut env, 5, None).mean_length, 0.0);
+}
+
+#[test]
+fn a_residual_policy_is_an_rlingua_plus_switch() {
+    let env = PointEnv::default();
+    let mut cfg = small(Algo::Rlingua, 100);
+    cfg.rlingua.residual = true;
+    let err = Trainer::new(cfg, &env).unwrap_err().to_string();
+    assert!(err.contains("rlingua-plus"), "{err}");
+}
+
 #[test]
 fn resuming_a_checkpoint_gives_the_same_run() {
     let dir = tempdir();

@@ -119,6 +119,10 @@ pub enum Command {
         /// Episodes.
         #[arg(long, default_value_t = 50)]
         episodes: usize,
+        /// The controller a residual policy (`lingo train --residual
+        /// true`) corrects; needed for those, ignored otherwise.
+        #[arg(long)]
+        controller: Option<PathBuf>,
     },
     /// Experiments that compare algorithms over seeds.
     #[command(subcommand)]
@@ -349,6 +353,11 @@ pub struct TrainKnobs {
     /// goal; the failed ones train the critics only (default off).
     #[arg(long)]
     pub imitate_successes: Option<bool>,
+    /// rlingua-plus: a residual policy, the controller's action plus the
+    /// actor's correction (which starts at zero); the warm start keeps its
+    /// demonstrations and critic warm-up and skips cloning (default off).
+    #[arg(long)]
+    pub residual: Option<bool>,
     /// rlingua-plus: critic-only updates after the warm start's cloning
     /// (default 10000; 0: none).
     #[arg(long)]

@@ -62,7 +62,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Eval {
             checkpoint,
             episodes,
-        } => train::eval(&checkpoint, episodes),
+            controller,
+        } => train::eval(&checkpoint, episodes, controller.as_deref()),
         Command::Experiment(args::Experiment::SampleEfficiency {
             env,
             controller,

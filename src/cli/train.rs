@@ -138,6 +138,9 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
     if let Some(v) = k.imitate_successes {
         r.imitate_successes = v;
     }
+    if let Some(v) = k.residual {
+        r.residual = v;
+    }
     if let Some(v) = k.warm_start_critic_updates {
         r.warm_start_critic_updates = v;
     }
@@ -161,9 +164,10 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
             || k.warm_start_updates.is_some()
             || k.dagger_rounds.is_some()
             || k.imitate_successes.is_some()
+            || k.residual.is_some()
             || k.warm_start_critic_updates.is_some())
     {
-        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes, --residual and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;
@@ -451,9 +455,18 @@ fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
     Ok(())
 }
 
-pub fn eval(checkpoint: &Path, episodes: usize) -> Result<ExitCode> {
+pub fn eval(checkpoint: &Path, episodes: usize, controller: Option<&Path>) -> Result<ExitCode> {
     let mut t = Trainer::load(checkpoint)?;
     let task = task_of(t.env_name())?;
+    let residual = t.config().rlingua.residual_on(t.config().algo);
+    let mut base = match (residual, controller) {
+        (true, None) => bail!(
+            "{} holds a residual policy, which corrects a controller: pass the run's --controller FILE",
+            checkpoint.display()
+        ),
+        (true, Some(path)) => Some(teacher(task, path)?),
+        (false, _) => None,
+    };
     let dense = checkpoint
         .parent()
         .map(|d| d.join(META))
@@ -461,7 +474,11 @@ pub fn eval(checkpoint: &Path, episodes: usize) -> Result<ExitCode> {
         .and_then(|s| toml::from_str::<RunMeta>(&s).ok())
         .is_some_and(|m| m.dense);
     let mut env = make_env(task, dense);
-    let r = t.evaluate(&mut env, episodes);
+    let r = t.evaluate(
+        &mut env,
+        episodes,
+        base.as_mut().map(|b| b as &mut dyn Teacher),
+    );
     println!(
         "{} actor ({} after {} steps) on {}: success {:.2} over {episodes} episodes, mean return {:.2}, mean length {:.1}",
         t.config().algo.name(),

@@ -98,6 +98,17 @@ pub struct RlinguaConfig {
     /// cube off the table), and imitating them teaches them.
     #[serde(default)]
     pub imitate_successes: bool,
+    /// Residual policy learning (Silver et al. 2018; Johannink et al.
+    /// 2019): the policy is the controller's action plus the actor's
+    /// correction, clipped to [−1, 1]. The actor's output layer starts at
+    /// zero, so the policy starts as the controller and the actor learns
+    /// only what to change; the warm start's cloning and DAgger rounds are
+    /// skipped (there is nothing to clone). The imitation term becomes
+    /// ‖controller + actor − a_LLM‖², a pull toward no correction on the
+    /// controller's states. The policy needs the controller at every
+    /// step, in evaluation too.
+    #[serde(default)]
+    pub residual: bool,
 }
 
 impl RlinguaConfig {
@@ -119,6 +130,7 @@ impl RlinguaConfig {
             imitation_decay: false,
             q_filter_from: 0,
             imitate_successes: false,
+            residual: false,
         }
     }
 
@@ -130,6 +142,12 @@ impl RlinguaConfig {
         } else {
             self.imitation
         }
+    }
+
+    /// Whether the policy is residual on the controller (RLingua-plus
+    /// only).
+    pub fn residual_on(&self, algo: Algo) -> bool {
+        algo == Algo::RlinguaPlus && self.residual
     }
 
     /// Whether the Q-filter applies at environment step `step`.
@@ -289,6 +307,10 @@ impl TrainConfig {
             (
                 r.imitate_successes && r.mixing != Mixing::Episode,
                 "imitating successes only needs the controller chosen per episode (--mix episode)",
+            ),
+            (
+                r.residual && self.algo != Algo::RlinguaPlus,
+                "a residual policy (--residual) is an rlingua-plus switch",
             ),
             (self.eval_every == 0, "eval-every must be positive"),
             (

@@ -43,6 +43,18 @@ pub fn input_of(obs: &Observation, out: &mut Vec<f32>) {
     }
 }
 
+/// The observation a network input came from (the inverse of
+/// [`input_of`]), into `out`.
+pub fn observation_of(x: &[f32], goal_dim: usize, out: &mut Observation) {
+    let widen = |v: &[f32], out: &mut Vec<f64>| {
+        out.clear();
+        out.extend(v.iter().map(|&v| f64::from(v)));
+    };
+    widen(&x[..goal_dim], &mut out.achieved_goal);
+    widen(&x[goal_dim..2 * goal_dim], &mut out.desired_goal);
+    widen(&x[2 * goal_dim..], &mut out.observation);
+}
+
 impl GoalReward for PandaEnv {
     fn reward(&self, achieved: &[f64], desired: &[f64]) -> f64 {
         self.compute_reward(achieved, desired)

@@ -100,6 +100,17 @@ impl Mlp {
         self.sizes.windows(2).map(|w| w[0] * w[1]).sum()
     }
 
+    /// Set the output layer's weights and biases to zero, so the network
+    /// outputs exactly 0 (a residual policy that starts as its base).
+    /// The output layer still gets gradients; the layers below get them
+    /// once its weights move.
+    pub fn zero_output_layer(&mut self) {
+        let n = self.sizes.len();
+        let (n_in, n_out) = (self.sizes[n - 2], self.sizes[n - 1]);
+        let len = self.params.len();
+        self.params[len - (n_in * n_out + n_out)..].fill(0.0);
+    }
+
     /// `target ← τ·self + (1 − τ)·target` (Polyak averaging).
     pub fn polyak_into(&self, target: &mut Mlp, tau: f32) {
         for (t, s) in target.params.iter_mut().zip(&self.params) {

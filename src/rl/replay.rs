@@ -24,6 +24,12 @@ pub struct Batch {
     pub next_obs: Vec<f32>,
     /// `n` flags: 1 when the episode terminated (no bootstrap), else 0.
     pub done: Vec<f32>,
+    /// `n × act_dim` base actions for `obs` and for `next_obs`, which a
+    /// residual policy adds its output to (the controller's actions);
+    /// empty when the policy is the actor alone.
+    pub base: Vec<f32>,
+    /// As `base`, for `next_obs`.
+    pub next_base: Vec<f32>,
 }
 
 /// How relabelled goals get their reward: the env's reward and success
@@ -77,6 +83,11 @@ impl ReplayBuffer {
             total: 0,
             ep_start: 0,
         }
+    }
+
+    /// Width of the goals in each input (0 without goals).
+    pub fn goal_dim(&self) -> usize {
+        self.goal_dim
     }
 
     /// Stored transitions.
@@ -201,6 +212,8 @@ impl Batch {
         self.rew.clear();
         self.next_obs.clear();
         self.done.clear();
+        self.base.clear();
+        self.next_base.clear();
     }
 }
 

@@ -92,6 +92,9 @@ struct Work {
     dx: Vec<f32>,
     x: Vec<f32>,
     y: Vec<f32>,
+    /// Per action component of a residual policy: whether base + output
+    /// was clipped to [−1, 1] (no gradient flows through it then).
+    clipped: Vec<bool>,
 }
 
 /// A TD3 agent.
@@ -191,7 +194,15 @@ impl Td3 {
         &self.actor
     }
 
-    /// The deterministic action for one (normalised) input.
+    /// Make the actor output exactly 0 (and its target): a residual
+    /// policy then starts as its base.
+    pub fn zero_actor_output(&mut self) {
+        self.actor.zero_output_layer();
+        self.actor_target = self.actor.clone();
+    }
+
+    /// The deterministic action for one (normalised) input: the actor's
+    /// output, to which a residual policy adds its base.
     pub fn act(&mut self, obs: &[f32], out: &mut [f32]) {
         let y = self.actor.forward(obs, 1, &mut self.work.tape);
         out.copy_from_slice(y);
@@ -246,14 +257,16 @@ impl Td3 {
         let (od, ad) = (self.obs_dim, self.act_dim);
         let cfg = &self.cfg;
 
-        // Target: r + γ(1 − done) min_i Q'_i(s', clip(π'(s') + ε)).
+        // Target: r + γ(1 − done) min_i Q'_i(s', clip(b(s') + π'(s') + ε)),
+        // b the base of a residual policy (else 0).
         let w = &mut self.work;
         let next_a = self.actor_target.forward(&batch.next_obs, n, &mut w.tape);
         w.y.clear();
-        for &a in next_a {
+        for (k, &a) in next_a.iter().enumerate() {
             let eps =
                 (gaussian(rng) as f32 * cfg.target_noise).clamp(-cfg.noise_clip, cfg.noise_clip);
-            w.y.push((a + eps).clamp(-1.0, 1.0));
+            let base = batch.next_base.get(k).copied().unwrap_or(0.0);
+            w.y.push((base + a + eps).clamp(-1.0, 1.0));
         }
         concat_rows(&batch.next_obs, od, &w.y, ad, &mut w.x);
         let next_x = &w.x;
@@ -292,7 +305,15 @@ impl Td3 {
         let [h0, h1] = &mut self.halves;
         let forward = |w: &mut Work, lo: usize, hi: usize| {
             let obs = &batch.obs[lo * od..hi * od];
-            let a = actor.forward(obs, hi - lo, &mut w.tape).to_vec();
+            let mut a = actor.forward(obs, hi - lo, &mut w.tape).to_vec();
+            w.clipped.clear();
+            if let Some(base) = batch.base.get(lo * ad..hi * ad) {
+                for (a, b) in a.iter_mut().zip(base) {
+                    let total = b + *a;
+                    w.clipped.push(total.abs() > 1.0);
+                    *a = total.clamp(-1.0, 1.0);
+                }
+            }
             concat_rows(obs, od, &a, ad, &mut w.x);
             let q = critic.forward(&w.x, hi - lo, &mut w.tape2);
             (
@@ -319,6 +340,11 @@ impl Td3 {
             for r in w.dx.chunks_exact(od + ad) {
                 w.y.extend_from_slice(&r[od..]);
             }
+            for (g, &c) in w.y.iter_mut().zip(&w.clipped) {
+                if c {
+                    *g = 0.0;
+                }
+            }
             w.grads.clear();
             w.grads.resize(n_params, 0.0);
             actor.backward(&mut w.tape, &w.y, Some(&mut w.grads), None);
@@ -339,7 +365,8 @@ impl Td3 {
         (actor_loss, imitation_loss)
     }
 
-    /// Add `weight ·` ∂(mean ‖π(s) − a‖²) to the actor gradient buffer;
+    /// Add `weight ·` ∂(mean ‖π(s) − a‖²) to the actor gradient buffer
+    /// (‖b(s) + π(s) − a‖² for a residual policy with base `b`);
     /// returns the loss (unweighted). With `filter`, only rows where the
     /// critic rates the controller's action above the actor's count (the
     /// Q-filter of Nair et al. 2018), so the actor may outgrow its teacher.
@@ -352,7 +379,11 @@ impl Td3 {
             let critic = &self.critics[0].net;
             concat_rows(&batch.obs, od, &batch.act, ad, &mut w.x);
             let q_demo = critic.forward(&w.x, n, &mut w.tape2).to_vec();
-            concat_rows(&batch.obs, od, &pi, ad, &mut w.x);
+            let mut total = pi.clone();
+            for (t, b) in total.iter_mut().zip(&batch.base) {
+                *t = (*t + b).clamp(-1.0, 1.0);
+            }
+            concat_rows(&batch.obs, od, &total, ad, &mut w.x);
             let q_pi = critic.forward(&w.x, n, &mut w.tape2);
             q_demo.iter().zip(q_pi).map(|(d, p)| d > p).collect()
         } else {
@@ -365,8 +396,10 @@ impl Td3 {
             .zip(batch.act.chunks_exact(ad))
             .enumerate()
         {
-            for (p, a) in p.iter().zip(a) {
-                let e = if keep[row] { p - a } else { 0.0 };
+            let base = batch.base.get(row * ad..(row + 1) * ad);
+            for (k, (p, a)) in p.iter().zip(a).enumerate() {
+                let b = base.map_or(0.0, |b| b[k]);
+                let e = if keep[row] { b + p - a } else { 0.0 };
                 loss += e * e;
                 w.dy.push(2.0 * weight * e / n as f32);
             }
@@ -428,6 +461,7 @@ mod tests {
             rew: vec![-5.0; n],
             next_obs: vec![0.5; n * 2],
             done: vec![1.0; n],
+            ..Batch::default()
         }
     }
 

@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::config::{Algo, Mixing, TrainConfig};
-use super::env::{input_of, GoalEnv};
+use super::env::{input_of, observation_of, GoalEnv};
 use super::norm::RunningNorm;
 use super::replay::{Batch, GoalReward, ReplayBuffer};
 use super::td3::{Imitation, Td3, UpdateStats};
@@ -126,6 +126,10 @@ struct Scratch {
     action32: Vec<f32>,
     label: Vec<f64>,
     label32: Vec<f32>,
+    /// A residual policy's base action for the current state.
+    base: Vec<f64>,
+    /// An observation rebuilt from a batch row, for the base's controller.
+    row_obs: Observation,
     /// The controller's transitions of the running episode, held until
     /// its end with `imitate_successes`.
     held: Held,
@@ -236,6 +240,9 @@ impl Trainer {
         let (od, ad, gd) = (env.input_dim(), env.action_dim(), env.goal_dim());
         let mut agent = Td3::new(cfg.td3.clone(), od, ad, &mut rng);
         agent.normalize_q = cfg.algo == Algo::RlinguaPlus && cfg.rlingua.normalize_q;
+        if cfg.rlingua.residual_on(cfg.algo) {
+            agent.zero_actor_output();
+        }
         if cfg.algo == Algo::RlinguaPlus && cfg.rlingua.clip_q {
             let (lo, hi) = env.reward_range();
             let horizon = 1.0 / (1.0 - f64::from(cfg.td3.gamma));
@@ -366,7 +373,7 @@ impl Trainer {
                 .last()
                 .is_some_and(|p| p.step == self.env_steps);
             if self.env_steps >= self.next_eval || (done && !evaluated) {
-                let point = self.eval_point(env);
+                let point = self.eval_point(env, teacher.as_deref_mut());
                 self.history.push(point);
                 self.next_eval = (self.env_steps / self.cfg.eval_every + 1) * self.cfg.eval_every;
                 if on(self, Event::Eval(self.history.last().expect("pushed"))).is_break() {
@@ -405,6 +412,8 @@ impl Trainer {
         s.action32.resize(ad, 0.0);
         s.label.resize(ad, 0.0);
         s.label32.resize(ad, 0.0);
+        s.base.resize(ad, 0.0);
+        let residual = self.cfg.rlingua.residual_on(self.cfg.algo);
         let mut obs = env.reset(seed);
         input_of(&obs, &mut s.x);
         let mut use_teacher = false;
@@ -438,6 +447,14 @@ impl Trainer {
                 self.p_llm *= self.cfg.rlingua.anneal;
             }
             if !from_teacher {
+                s.base.fill(0.0);
+                if let (true, Some(teacher)) = (residual, teacher.as_deref_mut()) {
+                    if let Err(e) = teacher.act(&obs, &mut s.base) {
+                        // No base this step: the actor's correction alone.
+                        s.base.fill(0.0);
+                        self.controller_failed(&e);
+                    }
+                }
                 self.actor_action(&mut s);
             }
             if let (Rollout::Dagger, Some(teacher)) = (mode, teacher.as_deref_mut()) {
@@ -479,7 +496,7 @@ impl Trainer {
             self.env_steps += 1;
             if mode == Rollout::Train && self.env_steps > self.cfg.learning_starts {
                 for _ in 0..self.cfg.gradient_steps {
-                    self.train_step(env, &mut s)?;
+                    self.train_step(env, &mut s, teacher.as_deref_mut())?;
                 }
             }
             if step.terminated || step.truncated {
@@ -511,7 +528,8 @@ impl Trainer {
     }
 
     /// The actor's action (uniform random before learning starts), with
-    /// Gaussian exploration noise, into `s.action`.
+    /// Gaussian exploration noise, into `s.action`; a residual policy adds
+    /// `s.base` (zero otherwise).
     fn actor_action(&mut self, s: &mut Scratch) {
         if self.env_steps < self.cfg.learning_starts {
             for a in &mut s.action {
@@ -525,23 +543,62 @@ impl Trainer {
         }
         self.agent.act(&s.xn, &mut s.action32);
         let sigma = f64::from(self.cfg.exploration_noise);
-        for (a, &p) in s.action.iter_mut().zip(&s.action32) {
-            *a = (f64::from(p) + sigma * gaussian(&mut self.rng)).clamp(-1.0, 1.0);
+        for ((a, &p), &b) in s.action.iter_mut().zip(&s.action32).zip(&s.base) {
+            *a = (b + f64::from(p) + sigma * gaussian(&mut self.rng)).clamp(-1.0, 1.0);
         }
     }
 
-    fn train_step<E: GoalEnv>(&mut self, env: &E, s: &mut Scratch) -> Result<(), RlError> {
+    /// A residual policy's base actions (the controller's) for every row
+    /// of `batch`'s inputs and next inputs (before normalisation). A row
+    /// the controller fails on gets a zero base.
+    fn fill_base(
+        &self,
+        teacher: Option<&mut (dyn Teacher + '_)>,
+        batch: &mut Batch,
+        row_obs: &mut Observation,
+    ) {
+        let Some(teacher) = teacher.filter(|_| self.cfg.rlingua.residual_on(self.cfg.algo)) else {
+            return;
+        };
+        let (od, ad, gd) = (
+            self.agent.obs_dim(),
+            self.agent.act_dim(),
+            self.rl.goal_dim(),
+        );
+        let mut action = vec![0.0; ad];
+        let mut base_of = |inputs: &[f32], out: &mut Vec<f32>| {
+            out.clear();
+            for x in inputs.chunks_exact(od) {
+                observation_of(x, gd, row_obs);
+                if teacher.act(row_obs, &mut action).is_err() {
+                    action.fill(0.0);
+                }
+                out.extend(action.iter().map(|&a| a as f32));
+            }
+        };
+        base_of(&batch.obs, &mut batch.base);
+        base_of(&batch.next_obs, &mut batch.next_base);
+    }
+
+    fn train_step<E: GoalEnv>(
+        &mut self,
+        env: &E,
+        s: &mut Scratch,
+        mut teacher: Option<&mut (dyn Teacher + '_)>,
+    ) -> Result<(), RlError> {
         let b = self.cfg.td3.batch_size;
         let plus = self.cfg.algo == Algo::RlinguaPlus;
         if !self.critic_batch(env, b, &mut s.batch) {
             return Ok(());
         }
+        self.fill_base(teacher.as_deref_mut(), &mut s.batch, &mut s.row_obs);
         let imitate = self.cfg.algo.guided()
             && self.llm.len() + self.labels.len() > 0
             && self.cfg.rlingua.imitation > 0.0;
         if imitate {
             s.imitation.clear();
             self.imitation_batch(b, &mut s.imitation);
+            self.fill_base(teacher, &mut s.imitation, &mut s.row_obs);
         }
         let r = &self.cfg.rlingua;
         let batch = &mut s.batch;
@@ -630,8 +687,12 @@ impl Trainer {
         }
     }
 
-    fn eval_point<E: GoalEnv>(&mut self, env: &mut E) -> EvalPoint {
-        let e = self.evaluate(env, self.cfg.eval_episodes);
+    fn eval_point<E: GoalEnv>(
+        &mut self,
+        env: &mut E,
+        teacher: Option<&mut (dyn Teacher + '_)>,
+    ) -> EvalPoint {
+        let e = self.evaluate(env, self.cfg.eval_episodes, teacher);
         let w = std::mem::take(&mut self.window);
         let mean = |sum: f64, n: u64| if n == 0 { f64::NAN } else { sum / n as f64 };
         EvalPoint {
@@ -651,26 +712,40 @@ impl Trainer {
         }
     }
 
-    /// The deterministic actor on `episodes` fixed evaluation episodes.
-    /// Touches nothing the training uses.
-    pub fn evaluate<E: GoalEnv>(&mut self, env: &mut E, episodes: usize) -> EvalResult {
+    /// The deterministic policy on `episodes` fixed evaluation episodes:
+    /// the actor, or for a residual policy the controller (`teacher`) plus
+    /// the actor. Touches nothing the training uses.
+    pub fn evaluate<E: GoalEnv>(
+        &mut self,
+        env: &mut E,
+        episodes: usize,
+        mut teacher: Option<&mut (dyn Teacher + '_)>,
+    ) -> EvalResult {
         let mut s = std::mem::take(&mut self.scratch);
         s.action.resize(env.action_dim(), 0.0);
         s.action32.resize(env.action_dim(), 0.0);
+        let residual = self.cfg.rlingua.residual_on(self.cfg.algo);
         let agent = &mut self.agent;
         let norm = &self.norm;
-        let mut actor = |obs: &Observation, action: &mut [f64]| -> Result<(), TeacherError> {
+        let mut policy = |obs: &Observation, action: &mut [f64]| -> Result<(), TeacherError> {
+            action.fill(0.0);
+            if residual {
+                let teacher = teacher.as_deref_mut().ok_or_else(|| {
+                    TeacherError::Other("a residual policy needs its controller".into())
+                })?;
+                teacher.act(obs, action)?;
+            }
             input_of(obs, &mut s.x);
             if let Some(n) = norm {
                 n.apply(&mut s.x);
             }
             agent.act(&s.x, &mut s.action32);
             for (a, &p) in action.iter_mut().zip(&s.action32) {
-                *a = f64::from(p);
+                *a = (*a + f64::from(p)).clamp(-1.0, 1.0);
             }
             Ok(())
         };
-        let result = evaluate_with(env, episodes, &mut actor);
+        let result = evaluate_with(env, episodes, &mut policy);
         self.scratch = s;
         result
     }

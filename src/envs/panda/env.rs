@@ -38,7 +38,7 @@ pub enum ControlMode {
 }
 
 /// A goal-env observation.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Observation {
     /// Robot part (grasp point position, velocity, finger width when the
     /// gripper is free) then per object: position, Euler angles, linear

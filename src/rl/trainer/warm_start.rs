@@ -34,14 +34,17 @@ impl Trainer {
         if self.llm.is_empty() {
             return Ok(());
         }
-        self.clone_actor(r.warm_start_updates)?;
-        for _ in 0..r.dagger_rounds {
-            for _ in 0..r.warm_start_episodes.div_ceil(4) {
-                self.episode(env, teacher.as_deref_mut(), Rollout::Dagger)?;
+        // A residual policy starts as the controller: nothing to clone.
+        if !r.residual_on(self.cfg.algo) {
+            self.clone_actor(r.warm_start_updates)?;
+            for _ in 0..r.dagger_rounds {
+                for _ in 0..r.warm_start_episodes.div_ceil(4) {
+                    self.episode(env, teacher.as_deref_mut(), Rollout::Dagger)?;
+                }
+                self.clone_actor(r.warm_start_updates.div_ceil(4))?;
             }
-            self.clone_actor(r.warm_start_updates.div_ceil(4))?;
         }
-        self.train_critics_alone(env, r.warm_start_critic_updates)
+        self.train_critics_alone(env, teacher, r.warm_start_critic_updates)
     }
 
     /// `updates` behaviour-cloning steps on the imitation data.
@@ -65,14 +68,21 @@ impl Trainer {
     }
 
     /// `updates` critic-only steps on the critics' usual batches.
-    fn train_critics_alone<E: GoalEnv>(&mut self, env: &E, updates: usize) -> Result<(), RlError> {
+    fn train_critics_alone<E: GoalEnv>(
+        &mut self,
+        env: &E,
+        mut teacher: Option<&mut (dyn Teacher + '_)>,
+        updates: usize,
+    ) -> Result<(), RlError> {
         let b = self.cfg.td3.batch_size;
         let mut batch = std::mem::take(&mut self.scratch.batch);
+        let mut row_obs = std::mem::take(&mut self.scratch.row_obs);
         let mut result = Ok(());
         for _ in 0..updates {
             if !self.critic_batch(env, b, &mut batch) {
                 break;
             }
+            self.fill_base(teacher.as_deref_mut(), &mut batch, &mut row_obs);
             if let Some(n) = &self.norm {
                 n.apply(&mut batch.obs);
                 n.apply(&mut batch.next_obs);
@@ -84,6 +94,7 @@ impl Trainer {
             }
         }
         self.scratch.batch = batch;
+        self.scratch.row_obs = row_obs;
         result
     }
 }
