@@ -549,13 +549,16 @@ impl Trainer {
     }
 
     /// A residual policy's base actions (the controller's) for every row
-    /// of `batch`'s inputs and next inputs (before normalisation). A row
-    /// the controller fails on gets a zero base.
+    /// of `batch`'s inputs, and with `next` of its next inputs (before
+    /// normalisation). A row the controller fails on gets a zero base.
+    /// The rows are the stored `f32` inputs, so at a threshold's very edge
+    /// a controller's branch can differ from the one the episode took.
     fn fill_base(
         &self,
         teacher: Option<&mut (dyn Teacher + '_)>,
         batch: &mut Batch,
         row_obs: &mut Observation,
+        next: bool,
     ) {
         let Some(teacher) = teacher.filter(|_| self.cfg.rlingua.residual_on(self.cfg.algo)) else {
             return;
@@ -577,7 +580,9 @@ impl Trainer {
             }
         };
         base_of(&batch.obs, &mut batch.base);
-        base_of(&batch.next_obs, &mut batch.next_base);
+        if next {
+            base_of(&batch.next_obs, &mut batch.next_base);
+        }
     }
 
     fn train_step<E: GoalEnv>(
@@ -591,14 +596,15 @@ impl Trainer {
         if !self.critic_batch(env, b, &mut s.batch) {
             return Ok(());
         }
-        self.fill_base(teacher.as_deref_mut(), &mut s.batch, &mut s.row_obs);
+        self.fill_base(teacher.as_deref_mut(), &mut s.batch, &mut s.row_obs, true);
         let imitate = self.cfg.algo.guided()
             && self.llm.len() + self.labels.len() > 0
             && self.cfg.rlingua.imitation > 0.0;
         if imitate {
             s.imitation.clear();
             self.imitation_batch(b, &mut s.imitation);
-            self.fill_base(teacher, &mut s.imitation, &mut s.row_obs);
+            // The imitation term needs no next actions.
+            self.fill_base(teacher, &mut s.imitation, &mut s.row_obs, false);
         }
         let r = &self.cfg.rlingua;
         let batch = &mut s.batch;

@@ -82,7 +82,7 @@ impl Trainer {
             if !self.critic_batch(env, b, &mut batch) {
                 break;
             }
-            self.fill_base(teacher.as_deref_mut(), &mut batch, &mut row_obs);
+            self.fill_base(teacher.as_deref_mut(), &mut batch, &mut row_obs, true);
             if let Some(n) = &self.norm {
                 n.apply(&mut batch.obs);
                 n.apply(&mut batch.next_obs);
