@@ -448,7 +448,11 @@ impl Trainer {
             }
             if !from_teacher {
                 s.base.fill(0.0);
-                if let (true, Some(teacher)) = (residual, teacher.as_deref_mut()) {
+                // When the controller was asked to act and failed, asking
+                // again for a base would fail the same way (and count twice).
+                if let (true, false, Some(teacher)) =
+                    (residual, use_teacher, teacher.as_deref_mut())
+                {
                     if let Err(e) = teacher.act(&obs, &mut s.base) {
                         // No base this step: the actor's correction alone.
                         s.base.fill(0.0);
