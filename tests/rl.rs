@@ -278,6 +278,31 @@ fn a_residual_policy_learns_to_correct_a_slow_controller() {
 }
 
 #[test]
+fn a_burn_in_trains_only_the_critics_until_its_step() {
+    let mut env = PointEnv::default();
+    let mut cfg = small(Algo::RlinguaPlus, 1000);
+    cfg.rlingua.residual = true;
+    cfg.rlingua.warm_start_episodes = 5;
+    cfg.rlingua.warm_start_critic_updates = 0;
+    cfg.rlingua.actor_from = 600;
+    cfg.eval_every = 200;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut teacher = halfway;
+    t.run(&mut env, Some(&mut teacher), &mut go).unwrap();
+    let controller = evaluate_with(&mut env, 10, &mut halfway);
+    let held: Vec<_> = t.history()[1..].iter().filter(|p| p.step < 600).collect();
+    let learning: Vec<_> = t.history().iter().filter(|p| p.step > 600).collect();
+    assert!(held.len() >= 2 && !learning.is_empty());
+    for p in &held {
+        // The critics learn; the actor, and so the policy, is untouched.
+        assert!(p.critic_loss.is_finite(), "step {}", p.step);
+        assert!(p.actor_loss.is_nan() && p.imitation_loss.is_nan());
+        assert_eq!(p.mean_return, controller.mean_return, "step {}", p.step);
+    }
+    assert!(learning.iter().all(|p| p.actor_loss.is_finite()));
+}
+
+#[test]
 fn a_residual_policy_is_an_rlingua_plus_switch() {
     let env = PointEnv::default();
     let mut cfg = small(Algo::Rlingua, 100);

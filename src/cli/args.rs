@@ -358,6 +358,11 @@ pub struct TrainKnobs {
     /// demonstrations and critic warm-up and skips cloning (default off).
     #[arg(long)]
     pub residual: Option<bool>,
+    /// rlingua-plus: the actor is not updated before this environment
+    /// step; until then only the critics learn, from the behaviour's own
+    /// noisy actions (burn-in; default 0).
+    #[arg(long, value_name = "STEP")]
+    pub actor_from: Option<u64>,
     /// rlingua-plus: critic-only updates after the warm start's cloning
     /// (default 10000; 0: none).
     #[arg(long)]

@@ -109,6 +109,14 @@ pub struct RlinguaConfig {
     /// step, in evaluation too.
     #[serde(default)]
     pub residual: bool,
+    /// The actor is not updated before this environment step; until then
+    /// only the critics learn, from the behaviour policy's own noisy
+    /// actions (Silver et al. 2018's burn-in). The warm start's critic
+    /// updates see only the controller's exact actions, so they say little
+    /// about how Q changes with the action, which is all the actor's −Q
+    /// gradient uses. 0: from the start.
+    #[serde(default)]
+    pub actor_from: u64,
 }
 
 impl RlinguaConfig {
@@ -131,6 +139,7 @@ impl RlinguaConfig {
             q_filter_from: 0,
             imitate_successes: false,
             residual: false,
+            actor_from: 0,
         }
     }
 
@@ -148,6 +157,12 @@ impl RlinguaConfig {
     /// only).
     pub fn residual_on(&self, algo: Algo) -> bool {
         algo == Algo::RlinguaPlus && self.residual
+    }
+
+    /// Whether the actor is updated at environment step `step`
+    /// (RLingua-plus's burn-in holds it back until `actor_from`).
+    pub fn actor_learns_at(&self, algo: Algo, step: u64) -> bool {
+        algo != Algo::RlinguaPlus || step >= self.actor_from
     }
 
     /// Whether the Q-filter applies at environment step `step`.
@@ -351,5 +366,15 @@ mod tests {
         assert!(r.q_filter_at(0));
         r.q_filter_from = 10_000;
         assert!(!r.q_filter_at(9_999) && r.q_filter_at(10_000));
+    }
+
+    #[test]
+    fn the_burn_in_holds_only_rlingua_plus_actors_back() {
+        let mut r = RlinguaConfig::plus();
+        assert!(r.actor_learns_at(Algo::RlinguaPlus, 0));
+        r.actor_from = 20_000;
+        assert!(!r.actor_learns_at(Algo::RlinguaPlus, 19_999));
+        assert!(r.actor_learns_at(Algo::RlinguaPlus, 20_000));
+        assert!(r.actor_learns_at(Algo::Rlingua, 0));
     }
 }

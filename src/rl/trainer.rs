@@ -601,7 +601,12 @@ impl Trainer {
             return Ok(());
         }
         self.fill_base(teacher.as_deref_mut(), &mut s.batch, &mut s.row_obs, true);
-        let imitate = self.cfg.algo.guided()
+        let actor_learns = self
+            .cfg
+            .rlingua
+            .actor_learns_at(self.cfg.algo, self.env_steps);
+        let imitate = actor_learns
+            && self.cfg.algo.guided()
             && self.llm.len() + self.labels.len() > 0
             && self.cfg.rlingua.imitation > 0.0;
         if imitate {
@@ -628,7 +633,11 @@ impl Trainer {
             },
             q_filter: plus && r.q_filter_at(self.env_steps),
         });
-        let stats = self.agent.update(batch, imitation, &mut self.rng);
+        let stats = if actor_learns {
+            self.agent.update(batch, imitation, &mut self.rng)
+        } else {
+            self.agent.critic_step(batch, &mut self.rng)
+        };
         if !stats.critic_loss.is_finite() || stats.actor_loss.is_some_and(|l| !l.is_finite()) {
             return Err(RlError::Diverged(self.env_steps));
         }
