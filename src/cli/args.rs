@@ -358,6 +358,10 @@ pub struct TrainKnobs {
     /// demonstrations and critic warm-up and skips cloning (default off).
     #[arg(long)]
     pub residual: Option<bool>,
+    /// rlingua-plus, with --residual: bound the actor's correction to
+    /// ±SCALE per action component (default 1: only the action clip).
+    #[arg(long, value_name = "SCALE")]
+    pub residual_scale: Option<f32>,
     /// rlingua-plus: the actor is not updated before this environment
     /// step; until then only the critics learn, from the behaviour's own
     /// noisy actions (burn-in; default 0).

@@ -144,6 +144,9 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
     if let Some(v) = k.warm_start_critic_updates {
         r.warm_start_critic_updates = v;
     }
+    if let Some(v) = k.residual_scale {
+        r.residual_scale = v;
+    }
     if let Some(v) = k.actor_from {
         r.actor_from = v;
     }
@@ -168,10 +171,11 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
             || k.dagger_rounds.is_some()
             || k.imitate_successes.is_some()
             || k.residual.is_some()
+            || k.residual_scale.is_some()
             || k.actor_from.is_some()
             || k.warm_start_critic_updates.is_some())
     {
-        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes, --residual, --actor-from and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes, --residual, --residual-scale, --actor-from and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;

@@ -109,6 +109,13 @@ pub struct RlinguaConfig {
     /// step, in evaluation too.
     #[serde(default)]
     pub residual: bool,
+    /// A residual policy's correction is bounded to ±this in every action
+    /// component (the actor's tanh output is scaled by it). A small bound
+    /// keeps the policy near the controller while the critics are still
+    /// wrong about which corrections help (Yuan et al. 2024's bounded
+    /// residual); 1 leaves only the action clip.
+    #[serde(default = "unit_scale")]
+    pub residual_scale: f32,
     /// The actor is not updated before this environment step; until then
     /// only the critics learn, from the behaviour policy's own noisy
     /// actions (Silver et al. 2018's burn-in). The warm start's critic
@@ -139,6 +146,7 @@ impl RlinguaConfig {
             q_filter_from: 0,
             imitate_successes: false,
             residual: false,
+            residual_scale: 1.0,
             actor_from: 0,
         }
     }
@@ -327,6 +335,14 @@ impl TrainConfig {
                 r.residual && self.algo != Algo::RlinguaPlus,
                 "a residual policy (--residual) is an rlingua-plus switch",
             ),
+            (
+                !(r.residual_scale > 0.0 && r.residual_scale <= 1.0),
+                "the residual scale must be in (0, 1]",
+            ),
+            (
+                r.residual_scale != 1.0 && !r.residual,
+                "a residual scale needs a residual policy (--residual true)",
+            ),
             (self.eval_every == 0, "eval-every must be positive"),
             (
                 self.gradient_steps == 0,
@@ -343,6 +359,10 @@ impl TrainConfig {
             None => Ok(()),
         }
     }
+}
+
+fn unit_scale() -> f32 {
+    1.0
 }
 
 #[cfg(test)]
@@ -366,6 +386,17 @@ mod tests {
         assert!(r.q_filter_at(0));
         r.q_filter_from = 10_000;
         assert!(!r.q_filter_at(9_999) && r.q_filter_at(10_000));
+    }
+
+    #[test]
+    fn a_residual_scale_needs_a_residual_policy_and_a_bound_in_0_1() {
+        let mut cfg = TrainConfig::for_algo(Algo::RlinguaPlus);
+        cfg.rlingua.residual_scale = 0.3;
+        assert!(cfg.validate().unwrap_err().contains("--residual"));
+        cfg.rlingua.residual = true;
+        assert!(cfg.validate().is_ok());
+        cfg.rlingua.residual_scale = 0.0;
+        assert!(cfg.validate().unwrap_err().contains("(0, 1]"));
     }
 
     #[test]

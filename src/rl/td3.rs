@@ -118,6 +118,9 @@ pub struct Td3 {
     /// clipping stops it from feeding on itself (Andrychowicz et al.
     /// 2017 clip the same way).
     pub q_bounds: [f32; 2],
+    /// The actor's outputs are scaled by this, so they lie in ±`scale`:
+    /// a residual policy's bound on its correction (1 otherwise).
+    pub output_scale: f32,
     #[serde(skip)]
     work: Work,
     #[serde(skip)]
@@ -164,6 +167,7 @@ impl Td3 {
             updates: 0,
             normalize_q: false,
             q_bounds: [f32::NEG_INFINITY, f32::INFINITY],
+            output_scale: 1.0,
             work: Work::default(),
             halves: Default::default(),
         }
@@ -205,7 +209,9 @@ impl Td3 {
     /// output, to which a residual policy adds its base.
     pub fn act(&mut self, obs: &[f32], out: &mut [f32]) {
         let y = self.actor.forward(obs, 1, &mut self.work.tape);
-        out.copy_from_slice(y);
+        for (o, &v) in out.iter_mut().zip(y) {
+            *o = self.output_scale * v;
+        }
     }
 
     /// Q1 of one input and action (for diagnostics).
@@ -266,7 +272,7 @@ impl Td3 {
             let eps =
                 (gaussian(rng) as f32 * cfg.target_noise).clamp(-cfg.noise_clip, cfg.noise_clip);
             let base = batch.next_base.get(k).copied().unwrap_or(0.0);
-            w.y.push((base + a + eps).clamp(-1.0, 1.0));
+            w.y.push((base + self.output_scale * a + eps).clamp(-1.0, 1.0));
         }
         concat_rows(&batch.next_obs, od, &w.y, ad, &mut w.x);
         let next_x = &w.x;
@@ -301,11 +307,13 @@ impl Td3 {
         // taken in a fixed order, so the result does not depend on the
         // thread count).
         let (actor, critic) = (&self.actor, &self.critics[0].net);
+        let scale_out = self.output_scale;
         let cut = n / 2;
         let [h0, h1] = &mut self.halves;
         let forward = |w: &mut Work, lo: usize, hi: usize| {
             let obs = &batch.obs[lo * od..hi * od];
             let mut a = actor.forward(obs, hi - lo, &mut w.tape).to_vec();
+            a.iter_mut().for_each(|v| *v *= scale_out);
             w.clipped.clear();
             if let Some(base) = batch.base.get(lo * ad..hi * ad) {
                 for (a, b) in a.iter_mut().zip(base) {
@@ -345,6 +353,7 @@ impl Td3 {
                     *g = 0.0;
                 }
             }
+            w.y.iter_mut().for_each(|g| *g *= scale_out);
             w.grads.clear();
             w.grads.resize(n_params, 0.0);
             actor.backward(&mut w.tape, &w.y, Some(&mut w.grads), None);
@@ -374,7 +383,9 @@ impl Td3 {
         let n = batch.n;
         let (od, ad) = (self.obs_dim, self.act_dim);
         let w = &mut self.work;
-        let pi = self.actor.forward(&batch.obs, n, &mut w.tape).to_vec();
+        let scale_out = self.output_scale;
+        let mut pi = self.actor.forward(&batch.obs, n, &mut w.tape).to_vec();
+        pi.iter_mut().for_each(|v| *v *= scale_out);
         let keep: Vec<bool> = if filter {
             let critic = &self.critics[0].net;
             concat_rows(&batch.obs, od, &batch.act, ad, &mut w.x);
@@ -401,7 +412,7 @@ impl Td3 {
                 let b = base.map_or(0.0, |b| b[k]);
                 let e = if keep[row] { b + p - a } else { 0.0 };
                 loss += e * e;
-                w.dy.push(2.0 * weight * e / n as f32);
+                w.dy.push(2.0 * weight * e * scale_out / n as f32);
             }
         }
         self.actor
@@ -481,6 +492,36 @@ mod tests {
             agent.critic_step(&batch, &mut rng);
         }
         agent.q1(&[0.5, 0.5], &[0.0])
+    }
+
+    /// The action an actor with outputs scaled by `scale` settles on
+    /// after cloning the constant action `target`.
+    fn cloned_action(scale: f32, target: f32) -> f32 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let cfg = Td3Config {
+            hidden: vec![16],
+            ..Td3Config::default()
+        };
+        let mut agent = Td3::new(cfg, 2, 1, &mut rng);
+        agent.output_scale = scale;
+        let mut batch = terminal_batch(32);
+        batch.act.fill(target);
+        for _ in 0..2000 {
+            agent.clone_step(&batch);
+        }
+        let mut a = [0.0];
+        agent.act(&[0.5, 0.5], &mut a);
+        a[0]
+    }
+
+    #[test]
+    fn a_scaled_actor_stays_inside_its_bound() {
+        // Inside the bound the scaled output is what is learned…
+        assert!((cloned_action(0.2, 0.1) - 0.1).abs() < 0.01);
+        assert!((cloned_action(1.0, 0.5) - 0.5).abs() < 0.01);
+        // …and a target outside it is approached, never passed.
+        let a = cloned_action(0.2, 0.5);
+        assert!(a > 0.19 && a <= 0.2, "{a}");
     }
 
     #[test]

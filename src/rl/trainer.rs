@@ -242,6 +242,7 @@ impl Trainer {
         agent.normalize_q = cfg.algo == Algo::RlinguaPlus && cfg.rlingua.normalize_q;
         if cfg.rlingua.residual_on(cfg.algo) {
             agent.zero_actor_output();
+            agent.output_scale = cfg.rlingua.residual_scale;
         }
         if cfg.algo == Algo::RlinguaPlus && cfg.rlingua.clip_q {
             let (lo, hi) = env.reward_range();
