@@ -112,8 +112,9 @@ pub struct RlinguaConfig {
     /// A residual policy's correction is bounded to ±this in every action
     /// component (the actor's tanh output is scaled by it). A small bound
     /// keeps the policy near the controller while the critics are still
-    /// wrong about which corrections help (Yuan et al. 2024's bounded
-    /// residual); 1 leaves only the action clip.
+    /// wrong about which corrections help (Yuan et al. 2024, "Policy
+    /// Decorator", bound their residuals the same way); 1 leaves only the
+    /// action clip.
     #[serde(default = "unit_scale")]
     pub residual_scale: f32,
     /// The actor is not updated before this environment step; until then
