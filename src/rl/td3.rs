@@ -206,7 +206,8 @@ impl Td3 {
     }
 
     /// The deterministic action for one (normalised) input: the actor's
-    /// output, to which a residual policy adds its base.
+    /// output times `output_scale`, to which a residual policy adds its
+    /// base.
     pub fn act(&mut self, obs: &[f32], out: &mut [f32]) {
         let y = self.actor.forward(obs, 1, &mut self.work.tape);
         for (o, &v) in out.iter_mut().zip(y) {
