@@ -3,7 +3,7 @@
 //! knots starting now, roll out the nominal and `N − 1` noisy copies in
 //! parallel, keep the best.
 
-use mujoco_rs::prelude::{MjData, MjModel};
+use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rand::SeedableRng;
@@ -49,6 +49,20 @@ impl<'m> PredictiveSampling<'m> {
             )));
         }
         let ranges = model.actuator_ctrlrange().to_vec();
+        // Noise is a fraction of each range and every sample is clamped
+        // into it, so an actuator without one would never move.
+        if let Some(j) = ranges
+            .iter()
+            .position(|&[lo, hi]| hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater))
+        {
+            let name = model
+                .id_to_name(MjtObjBase::mjOBJ_ACTUATOR, j)
+                .map_or_else(|| format!("#{j}"), |n| format!("`{n}`"));
+            return Err(MpcError::Settings(format!(
+                "actuator {name} has no control range; give it a ctrlrange \
+                 (or inheritrange=\"1\"), since the planner samples within it"
+            )));
+        }
         let spacing = settings.horizon / (settings.knots - 1) as f64;
         let nominal = Spline::constant(0.0, spacing, settings.knots, initial);
         let workers = (0..settings.workers())
