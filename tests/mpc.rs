@@ -15,13 +15,15 @@ fn plans(robot: RobotKind, source: &str) -> Vec<Plan> {
         .plans
 }
 
-/// Fewer rollouts than the defaults, so the suite stays quick.
+/// Fewer rollouts than the defaults, so the suite stays quick. The
+/// manipulator keeps its defaults: with twelve rollouts the faucet stops
+/// short of fully on.
 fn quick(robot: RobotKind) -> PlannerSettings {
-    robot
-        .robot()
-        .planner_settings()
-        .with_toml("samples = 12")
-        .unwrap()
+    let defaults = robot.robot().planner_settings();
+    match robot {
+        RobotKind::Quadruped => defaults.with_toml("samples = 12").unwrap(),
+        RobotKind::Manipulator => defaults,
+    }
 }
 
 #[test]
@@ -178,7 +180,7 @@ fn manipulator_touches_the_apple_and_turns_the_faucet() {
         RobotKind::Manipulator,
         "turn-on-faucet",
         r#"reset_reward(); set_l2_distance_reward("palm", "faucet_handle"); execute_plan(1.5);
-        set_l2_distance_reward("palm", "faucet_handle"); set_joint_fraction_reward("faucet", 1.0); execute_plan(2);"#,
+        set_l2_distance_reward("palm", "faucet_handle"); set_joint_fraction_reward("faucet", 1.0); execute_plan(3);"#,
     );
 }
 
@@ -255,4 +257,32 @@ fn frames_of_a_run_come_from_the_robot_camera() {
     };
     let err = video::render(robot.as_ref(), &traj, &picks, too_big).unwrap_err();
     assert!(err.to_string().contains("offscreen buffer"), "{err}");
+}
+
+#[test]
+fn the_planner_can_move_every_actuator_of_both_robots() {
+    for kind in [RobotKind::Quadruped, RobotKind::Manipulator] {
+        let model = kind.robot().load().unwrap();
+        for [lo, hi] in model.actuator_ctrlrange() {
+            assert!(hi > lo, "{kind:?}: an actuator without a control range");
+        }
+    }
+}
+
+#[test]
+fn an_actuator_without_a_control_range_is_refused_by_name() {
+    let model = mujoco_rs::prelude::MjModel::from_xml_string(
+        r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody>
+           <actuator><position name="loose" joint="j"/></actuator></mujoco>"#,
+    )
+    .unwrap();
+    let err = lingo::mpc::sampling::PredictiveSampling::new(
+        &model,
+        PlannerSettings::quadruped(),
+        &[0.0],
+        0,
+    )
+    .err()
+    .expect("refused");
+    assert!(err.to_string().contains("`loose`"), "{err}");
 }

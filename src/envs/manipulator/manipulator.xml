@@ -20,13 +20,20 @@
     </default>
     <default class="finger">
       <joint damping="0.05" armature="0.001"/>
-      <position kp="3" forcerange="-2 2"/>
+      <!-- inheritrange: each finger's control range is its joint's range,
+           which is also the range the planner samples in -->
+      <position kp="3" forcerange="-2 2" inheritrange="1"/>
     </default>
+    <!-- Arm and hand geoms are contype 2 and collide only with conaffinity-1
+         geoms: the table, the objects and the furniture, never each other.
+         Self-contacts (the base against link 1, link 5 against link 7,
+         neighbouring fingers) cost collision checks and constraint rows at
+         every step and do nothing a reward asks for. -->
     <default class="phalanx">
-      <geom type="capsule" mass="0.02" condim="6" friction="1.2 0.02 0.002"/>
+      <geom contype="2" conaffinity="1" type="capsule" mass="0.02" condim="6" friction="1.2 0.02 0.002"/>
     </default>
     <default class="link">
-      <geom type="capsule" mass="1"/>
+      <geom contype="2" conaffinity="1" type="capsule" mass="1"/>
     </default>
   </default>
 
@@ -60,7 +67,7 @@
                     <joint name="joint7" axis="0 0 -1"/>
                     <geom class="link" fromto="0 0 0 0 0 -0.06" size="0.04" mass="0.74"/>
                     <body name="hand" pos="0 0 -0.107" gravcomp="1">
-                      <geom name="palm" type="box" pos="0 0 -0.045" size="0.015 0.048 0.045" mass="0.4"/>
+                      <geom name="palm" contype="2" conaffinity="1" type="box" pos="0 0 -0.045" size="0.015 0.048 0.045" mass="0.4"/>
                       <site name="palm" pos="0.03 0 -0.07" size="0.01"/>
                 <body name="index_proximal" pos="0 0.033 -0.085">
                   <joint name="index_abduction" axis="1 0 0" range="-0.3 0.3" class="finger"/>
@@ -189,12 +196,13 @@
     </body>
 
     <!-- a faucet at the table's far left; its lever turns the valve about
-         the vertical axis by up to 90 degrees -->
+         the vertical axis by up to 90 degrees, opening as it is pushed
+         outwards (+y), the way a hand arriving from the robot meets it -->
     <body name="faucet" pos="0.75 0.4 0.25">
       <geom type="cylinder" fromto="0 0 0 0 0 0.25" size="0.025" rgba="0.7 0.7 0.75 1"/>
       <geom type="capsule" fromto="0 0 0.22 -0.12 0 0.22" size="0.015" rgba="0.7 0.7 0.75 1"/>
       <body name="faucet_valve" pos="0 0 0.27">
-        <joint name="faucet" type="hinge" axis="0 0 1" range="0 1.5708" damping="0.2" frictionloss="0.05"/>
+        <joint name="faucet" type="hinge" axis="0 0 -1" range="0 1.5708" damping="0.2" frictionloss="0.05"/>
         <geom type="cylinder" size="0.03 0.015" mass="0.05" rgba="0.7 0.7 0.75 1"/>
         <geom name="faucet_handle" type="capsule" fromto="0 0 0.02 -0.1 0 0.02" size="0.012" mass="0.03" rgba="0.2 0.2 0.2 1"/>
         <site name="faucet_handle" pos="-0.09 0 0.02" size="0.008"/>
