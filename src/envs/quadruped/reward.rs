@@ -291,7 +291,12 @@ fn residual(ids: Ids, q: Quantity) -> Residual {
                 cy += k * s[1];
                 w += k;
             }
-            sq(dm(p[0] - cx / w)) + sq(dm(p[1] - cy / w))
+            // Only while the torso is belly down or nose up: lying on its
+            // side or back, the feet stick out and this term would be a
+            // barrier against rolling over.
+            let r = torso_frame(d, t);
+            let belly_down = (1.0 - r[7] * r[7]) * (r[8] + 1.0).clamp(0.0, 1.0);
+            belly_down * (sq(dm(p[0] - cx / w)) + sq(dm(p[1] - cy / w)))
         }),
         Quantity::Posture => Box::new(move |d| {
             d.qpos()[7..19]
