@@ -5,4 +5,4 @@ set_l2_distance_reward("palm", "drawer_handle");
 execute_plan(2);
 set_l2_distance_reward("palm", "drawer_handle");
 set_joint_fraction_reward("drawer", 1.0);
-execute_plan(3);
+execute_plan(4);
