@@ -325,7 +325,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         name: "open-drawer",
         robot: RobotKind::Manipulator,
         instruction: "Open the drawer",
-        example: "manipulator_open_drawer.rhai",
+        example: "manipulator_open_drawer_grip.rhai",
         check: |t| {
             let f = last(t, "drawer_fraction");
             verdict(
