@@ -317,7 +317,10 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
                 .fold(0.0, f64::max);
             verdict(
                 f >= 0.95,
-                format!("valve turned {:.0}° at most (needs 90°)", f * 90.0),
+                format!(
+                    "valve turned {:.0}° at most (needs 95% of its 90°, 85.5°)",
+                    f * 90.0
+                ),
             )
         },
     },

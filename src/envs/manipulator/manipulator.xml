@@ -200,7 +200,9 @@
          outwards (+y), the way a hand arriving from the robot meets it -->
     <body name="faucet" pos="0.75 0.4 0.25">
       <geom type="cylinder" fromto="0 0 0 0 0 0.25" size="0.025" rgba="0.7 0.7 0.75 1"/>
-      <geom type="capsule" fromto="0 0 0.22 -0.12 0 0.22" size="0.015" rgba="0.7 0.7 0.75 1"/>
+      <!-- the spout points away from the arm: under a lever that points
+           towards it, a hand pushing the lever would jam against it -->
+      <geom type="capsule" fromto="0 0 0.22 0.12 0 0.22" size="0.015" rgba="0.7 0.7 0.75 1"/>
       <body name="faucet_valve" pos="0 0 0.27">
         <joint name="faucet" type="hinge" axis="0 0 -1" range="0 1.5708" damping="0.2" frictionloss="0.05"/>
         <geom type="cylinder" size="0.03 0.015" mass="0.05" rgba="0.7 0.7 0.75 1"/>
