@@ -286,3 +286,35 @@ fn an_actuator_without_a_control_range_is_refused_by_name() {
     .expect("refused");
     assert!(err.to_string().contains("`loose`"), "{err}");
 }
+
+/// A one-row trajectory with these metrics.
+fn trajectory(metrics: &[(&str, f64)]) -> lingo::mpc::run::Trajectory {
+    lingo::mpc::run::Trajectory {
+        metric_names: metrics.iter().map(|(n, _)| n.to_string()).collect(),
+        term_names: vec![],
+        rows: vec![lingo::mpc::run::Row {
+            time: 0.0,
+            plan: 0,
+            metrics: metrics.iter().map(|(_, v)| *v).collect(),
+            terms: vec![],
+            qpos: vec![],
+        }],
+    }
+}
+
+#[test]
+fn an_apple_near_a_tipped_bowl_is_not_in_the_bowl() {
+    let task = tasks::task("move-apple-to-bowl").unwrap();
+    let upright = trajectory(&[("apple_bowl_distance", 0.04), ("bowl_up_z", 0.98)]);
+    let tipped = trajectory(&[("apple_bowl_distance", 0.04), ("bowl_up_z", 0.5)]);
+    let far = trajectory(&[("apple_bowl_distance", 0.2), ("bowl_up_z", 1.0)]);
+    assert!(task.check(&upright).success);
+    let v = task.check(&tipped);
+    assert!(!v.success);
+    assert!(
+        v.measured.contains("bowl up vector z 0.50"),
+        "{}",
+        v.measured
+    );
+    assert!(!task.check(&far).success);
+}

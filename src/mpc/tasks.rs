@@ -255,11 +255,18 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Move the apple to the bowl",
         example: "manipulator_apple_to_bowl.rhai",
+        // L2R's criterion is the distance alone; the bowl must also end
+        // upright, since a planner can also close the distance by
+        // picking the bowl up and tipping it against the apple.
         check: |t| {
             let d = last(t, "apple_bowl_distance");
+            let up = last(t, "bowl_up_z");
             verdict(
-                d < 0.1,
-                format!("apple {d:.3} m from the bowl at the end (needs < 0.1 m)"),
+                d < 0.1 && up > 0.9,
+                format!(
+                    "apple {d:.3} m from the bowl at the end (needs < 0.1 m), \
+                     bowl up vector z {up:.2} (needs > 0.9, upright)"
+                ),
             )
         },
     },
