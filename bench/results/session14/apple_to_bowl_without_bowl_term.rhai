@@ -1,0 +1,14 @@
+reset_reward();
+set_l2_distance_reward("palm", "apple");
+execute_plan(2);
+set_l2_distance_reward("palm", "apple");
+set_obj_z_position_reward("apple", 0.5);
+execute_plan(4);
+set_l2_distance_reward("palm", "apple");
+set_obj_z_position_reward("apple", 0.4);
+set_l2_distance_reward("apple", "bowl");
+execute_plan(3);
+reset_reward();
+set_l2_distance_reward("palm", "apple");
+set_l2_distance_reward("apple", "bowl");
+execute_plan(2);
