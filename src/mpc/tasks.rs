@@ -255,9 +255,9 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Move the apple to the bowl",
         example: "manipulator_apple_to_bowl.rhai",
-        // L2R's criterion is the distance alone; the bowl must also end
-        // upright, since a planner can also close the distance by
-        // picking the bowl up and tipping it against the apple.
+        // L2R's criterion is the distance alone. The bowl must also end
+        // upright (within about 25° of vertical): a planner can close the
+        // distance by picking the bowl up and tipping it against the apple.
         check: |t| {
             let d = last(t, "apple_bowl_distance");
             let up = last(t, "bowl_up_z");
