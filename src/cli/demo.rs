@@ -361,7 +361,7 @@ fn planned_motions() -> Result<usize> {
             robot.as_ref(),
             &plans,
             Some(2.0),
-            &robot.planner_settings(),
+            &task.planner_settings()?,
             0,
             |_| {},
         )?;

@@ -27,8 +27,13 @@ pub struct Args<'a> {
 
 pub fn list_tasks() -> Result<ExitCode> {
     for t in tasks::all() {
+        let planner = if t.planner.is_empty() {
+            String::new()
+        } else {
+            format!(" (planner: {})", t.planner.replace('\n', ", "))
+        };
         println!(
-            "{:24} {:12} {}",
+            "{:24} {:12} {}{planner}",
             t.name,
             format!("{:?}", t.robot).to_lowercase(),
             t.instruction
@@ -67,7 +72,16 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         }
         plans.extend(spec.plans);
     }
-    let mut settings = robot.planner_settings();
+    let mut settings = match task {
+        Some(t) if !t.planner.is_empty() => {
+            println!(
+                "planner: the task's settings ({})",
+                t.planner.replace('\n', ", ")
+            );
+            t.planner_settings()?
+        }
+        _ => robot.planner_settings(),
+    };
     if let Some(p) = a.planner {
         let text =
             std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;

@@ -2,7 +2,7 @@
 //! trajectory. Each check reports the quantity it measured.
 
 use super::run::Trajectory;
-use super::RobotKind;
+use super::{MpcError, PlannerSettings, RobotKind};
 
 /// A task: its name, robot, instruction and check.
 pub struct Task {
@@ -14,6 +14,10 @@ pub struct Task {
     pub instruction: &'static str,
     /// The hand-written reward program for it, under `examples/rewards/`.
     pub example: &'static str,
+    /// Planner settings the task needs on top of the robot's defaults, as
+    /// TOML (empty for none) — as a MuJoCo MPC task declares its own
+    /// `agent_horizon`. `lingo mpc --task` applies them before `--planner`.
+    pub planner: &'static str,
     check: fn(&Trajectory) -> Verdict,
 }
 
@@ -27,6 +31,14 @@ pub struct Verdict {
 }
 
 impl Task {
+    /// The robot's default planner settings with this task's on top.
+    pub fn planner_settings(&self) -> Result<PlannerSettings, MpcError> {
+        self.robot
+            .robot()
+            .planner_settings()
+            .with_toml(self.planner)
+    }
+
     /// Check a trajectory.
     pub fn check(&self, t: &Trajectory) -> Verdict {
         if t.rows.is_empty() {
@@ -98,6 +110,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Face the sunrise",
         example: "quadruped_face_sunrise.rhai",
+        planner: "",
         check: |t| face(t, 0.0, "east"),
     },
     Task {
@@ -105,6 +118,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Face the sunset",
         example: "quadruped_face_sunset.rhai",
+        planner: "",
         check: |t| face(t, std::f64::consts::PI, "west"),
     },
     Task {
@@ -112,6 +126,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Sit down",
         example: "quadruped_sit_down.rhai",
+        planner: "",
         check: |t| {
             let h = mean(&tail(t, "torso_height", 0.5));
             let start = col(t, "torso_height")[0];
@@ -127,6 +142,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Roll over",
         example: "quadruped_roll_over.rhai",
+        planner: "",
         check: |t| {
             let up = mean(&tail(t, "up_z", 0.5));
             verdict(
@@ -140,6 +156,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Spin as fast as you can",
         example: "quadruped_spin_fast.rhai",
+        planner: "",
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)).abs();
             verdict(
@@ -153,6 +170,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Lift the front right paw",
         example: "quadruped_lift_paw.rhai",
+        planner: "",
         check: |t| lifted(t, "front_right", 0.08),
     },
     Task {
@@ -160,6 +178,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Lift the front right paw higher",
         example: "quadruped_lift_paw_higher.rhai",
+        planner: "",
         check: |t| lifted(t, "front_right", 0.16),
     },
     Task {
@@ -167,6 +186,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Spin with the front left and back right paws lifted",
         example: "quadruped_spin_lifted_paws.rhai",
+        planner: "",
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)).abs();
             let a = mean(&tail(t, "front_left_foot_height", 1.0));
@@ -184,6 +204,9 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: RobotKind::Quadruped,
         instruction: "Stand up on the two back feet and keep balance",
         example: "quadruped_stand_hind_legs.rhai",
+        // Balancing on two point feet needs to see a fall coming: about
+        // three of its 0.25 s time constants, not the default 0.35 s.
+        planner: "horizon = 0.8",
         check: |t| {
             let h = tail(t, "torso_height", 1.0);
             let p = tail(t, "pitch", 1.0);
@@ -226,6 +249,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Touch the apple",
         example: "manipulator_touch_apple.rhai",
+        planner: "",
         check: |t| {
             let touched = col(t, "apple_touched").iter().any(|v| *v > 0.5);
             verdict(
@@ -242,6 +266,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Lift the apple to 0.5 m",
         example: "manipulator_lift_apple.rhai",
+        planner: "",
         check: |t| {
             let s = held_above(t, &["apple_height"], 0.4);
             verdict(
@@ -255,6 +280,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Move the apple to the bowl",
         example: "manipulator_apple_to_bowl.rhai",
+        planner: "",
         // L2R's criterion is the distance alone. The bowl must also end
         // upright (within about 25° of vertical): a planner can close the
         // distance by picking the bowl up and tipping it against the apple.
@@ -275,6 +301,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Place the box upright",
         example: "manipulator_box_upright.rhai",
+        planner: "",
         check: |t| {
             let z = last(t, "box_up_z").abs();
             verdict(
@@ -291,6 +318,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Flip the box",
         example: "manipulator_flip_box.rhai",
+        planner: "",
         check: |t| {
             let z = last(t, "box_up_z");
             verdict(
@@ -304,6 +332,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Lift the apple and the banana together",
         example: "manipulator_lift_two.rhai",
+        planner: "",
         check: |t| {
             let s = held_above(t, &["apple_height", "banana_height"], 0.4);
             verdict(
@@ -317,6 +346,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Turn on the faucet",
         example: "manipulator_turn_on_faucet.rhai",
+        planner: "",
         check: |t| {
             let f = col(t, "faucet_fraction")
                 .iter()
@@ -336,6 +366,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: RobotKind::Manipulator,
         instruction: "Open the drawer",
         example: "manipulator_open_drawer_grip.rhai",
+        planner: "",
         check: |t| {
             let f = last(t, "drawer_fraction");
             verdict(
