@@ -242,7 +242,13 @@ fn residual(ids: Ids, q: Quantity) -> Residual {
     match q {
         Quantity::Height(h) => Box::new(move |d| sq(dm(d.xpos()[t][2] - h))),
         Quantity::Pitch(a) => Box::new(move |d| sq(wrap(euler(&torso_frame(d, t)).1 - a))),
-        Quantity::Roll(a) => Box::new(move |d| sq(wrap(euler(&torso_frame(d, t)).2 - a))),
+        Quantity::Roll(a) => Box::new(move |d| {
+            // The Euler roll atan2(r₇, r₈) turns to noise as the torso
+            // stands up (gimbal lock), so its error counts by cos²(pitch)
+            // = r₇² + r₈²: in full when level, fading out when upright.
+            let r = torso_frame(d, t);
+            (r[7] * r[7] + r[8] * r[8]) * sq(wrap(euler(&r).2 - a))
+        }),
         Quantity::Location(xy) => Box::new(move |d| {
             let p = d.xpos()[t];
             sq(dm(p[0] - xy[0])) + sq(dm(p[1] - xy[1]))
