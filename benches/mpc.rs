@@ -86,7 +86,7 @@ fn main() {
             if k > 0 {
                 // the first is a warm-up
                 elapsed += t.elapsed();
-                rollout_steps += planner.rollout_steps;
+                rollout_steps += planner.rollout_steps();
             }
         }
         let planner = rollout_steps as f64 / elapsed.as_secs_f64();

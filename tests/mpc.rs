@@ -318,3 +318,115 @@ fn an_apple_near_a_tipped_bowl_is_not_in_the_bowl() {
     );
     assert!(!task.check(&far).success);
 }
+
+#[test]
+fn every_task_has_valid_planner_settings_and_standing_looks_further_ahead() {
+    for t in tasks::all() {
+        t.planner_settings()
+            .unwrap_or_else(|e| panic!("{}: {e}", t.name));
+    }
+    let stand = tasks::task("stand-on-hind-legs").unwrap();
+    let defaults = PlannerSettings::quadruped();
+    let own = stand.planner_settings().unwrap();
+    assert!(own.horizon > defaults.horizon);
+    assert_eq!(own.samples, defaults.samples, "only the horizon differs");
+}
+
+/// The quadruped's roll term in a given torso orientation (a quaternion).
+fn roll_term(quat: [f64; 4]) -> f64 {
+    let robot = RobotKind::Quadruped.robot();
+    let model = robot.load().unwrap();
+    let plan = &plans(
+        RobotKind::Quadruped,
+        "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 0.0); execute_plan(1);",
+    )[0];
+    let reward = robot.reward(&model, plan).unwrap();
+    let mut data = mujoco_rs::prelude::MjData::new(&model);
+    data.qpos_mut()[3..7].copy_from_slice(&quat);
+    data.forward();
+    let i = reward
+        .terms()
+        .iter()
+        .position(|t| t.name == "torso_roll")
+        .unwrap();
+    let mut values = Vec::new();
+    reward.eval_terms(&data, &mut values);
+    -values[i]
+}
+
+/// The rotation by `angle` about `axis` (a unit vector), as a quaternion.
+fn rotation(axis: [f64; 3], angle: f64) -> [f64; 4] {
+    let (s, c) = (angle / 2.0).sin_cos();
+    [c, axis[0] * s, axis[1] * s, axis[2] * s]
+}
+
+#[test]
+fn the_roll_term_is_the_roll_when_level_and_fades_when_upright() {
+    // level, rolled 0.3 rad: weight 0.1 times 0.3²
+    let level = roll_term(rotation([1.0, 0.0, 0.0], 0.3));
+    assert!((level - 0.1 * 0.09).abs() < 1e-6, "{level}");
+    // nose up (pitch π/2 less a hair) and rolled 0.3 rad about the long
+    // axis: the Euler roll still reads 0.3, but it is only a twist about
+    // the vertical now, and the term has faded with cos²(pitch)
+    let up = rotation([0.0, -1.0, 0.0], std::f64::consts::FRAC_PI_2 - 1e-3);
+    let twisted = roll_term(product(up, rotation([1.0, 0.0, 0.0], 0.3)));
+    assert!(twisted < 1e-6, "{twisted}");
+    // upright and leaning 0.3 rad sideways: that still costs
+    let leaning = roll_term(product(rotation([1.0, 0.0, 0.0], 0.3), up));
+    assert!(leaning > 0.01, "{leaning}");
+}
+
+/// The quaternion product `a ∘ b` (b first, then a).
+fn product(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+#[test]
+fn ilqg_swings_a_pendulum_to_its_target_and_holds_it() {
+    use lingo::mpc::ilqg::Ilqg;
+    use lingo::mpc::{Planner, Reward, Term};
+    use mujoco_rs::prelude::{MjData, MjModel};
+    let model = MjModel::from_xml_string(
+        r#"<mujoco><option timestep="0.005"/><worldbody><body>
+             <joint name="j" axis="0 1 0" damping="0.05"/>
+             <geom type="capsule" fromto="0 0 0 0 0 -0.3" size="0.02" mass="1"/>
+           </body></worldbody>
+           <actuator><motor joint="j" ctrlrange="-2 2"/></actuator></mujoco>"#,
+    )
+    .unwrap();
+    let reward = Reward::new(vec![
+        Term {
+            name: "angle".into(),
+            weight: 1.0,
+            residual: Box::new(|d| (d.qpos()[0] - 1.0).powi(2)),
+        },
+        Term {
+            name: "speed".into(),
+            weight: 0.01,
+            residual: Box::new(|d| d.qvel()[0].powi(2)),
+        },
+    ]);
+    let settings = PlannerSettings::quadruped()
+        .with_toml("method = \"ilqg\"\nhorizon = 0.5\nthreads = 1")
+        .unwrap();
+    let mut planner = Ilqg::new(&model, settings, &[0.0]).unwrap();
+    let mut data = MjData::new(&model);
+    let mut u = [0.0];
+    for _ in 0..100 {
+        planner.iterate(&data, &reward).unwrap();
+        for _ in 0..4 {
+            planner.action(&data, &mut u);
+            assert!(u[0].abs() <= 2.0, "controls stay in range");
+            data.ctrl_mut().copy_from_slice(&u);
+            data.step();
+        }
+    }
+    let angle = data.qpos()[0];
+    assert!((angle - 1.0).abs() < 0.05, "ended at {angle} rad");
+    assert!(planner.nominal_return() > -0.01);
+}

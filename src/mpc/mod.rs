@@ -9,16 +9,19 @@
 //!    `execute_plan`;
 //! 2. the robot turns one plan into a [`Reward`]: its default terms, with
 //!    the calls applied on top, each a closure over the simulation state;
-//! 3. a [`Planner`] (predictive sampling, [`sampling::PredictiveSampling`])
-//!    rolls candidate control splines out in parallel, one `MjData` per
-//!    worker, evaluating the reward closure at every rollout step, and
-//!    keeps the best as its nominal plan;
-//! 4. the receding-horizon loop applies the nominal for one control
+//! 3. a [`Planner`] improves its plan from the current state: predictive
+//!    sampling ([`sampling::PredictiveSampling`], the default) rolls
+//!    candidate control splines out in parallel, one `MjData` per worker,
+//!    evaluating the reward closure at every rollout step, and keeps the
+//!    best; iLQG ([`ilqg::Ilqg`], `method = "ilqg"`) linearises around its
+//!    nominal and returns a feedback policy;
+//! 4. the receding-horizon loop applies the plan for one control
 //!    interval to the real simulation, records every term's weighted value,
 //!    and plans again.
 //!
 //! After a run, [`video`] can redraw the recorded trajectory offscreen.
 
+pub mod ilqg;
 pub mod planner;
 pub mod reward;
 pub mod robot;
@@ -28,7 +31,7 @@ pub mod spline;
 pub mod tasks;
 pub mod video;
 
-pub use planner::{Planner, PlannerSettings};
+pub use planner::{Method, Planner, PlannerSettings};
 pub use reward::{Reward, Term};
 pub use robot::{CameraView, MpcRobot, RobotKind};
 
@@ -75,6 +78,9 @@ pub enum MpcError {
     /// Bad planner settings.
     #[error("planner settings: {0}")]
     Settings(String),
+    /// The planner could not produce a plan.
+    #[error("planner: {0}")]
+    Planner(String),
     /// Frames could not be rendered or written.
     #[error("video: {0}")]
     Video(String),

@@ -5,18 +5,35 @@ use serde::{Deserialize, Serialize};
 use super::{Data, MpcError, Reward};
 
 /// A receding-horizon planner: from the current state, improve the plan;
-/// then say which controls to apply at a time. Predictive sampling is the
-/// first; iLQG or the cross-entropy method implement the same two calls.
+/// then say which controls to apply in a state. Predictive sampling
+/// ([`PredictiveSampling`](super::sampling::PredictiveSampling)) and iLQG
+/// ([`Ilqg`](super::ilqg::Ilqg)) implement it; the cross-entropy method
+/// would implement the same calls.
 pub trait Planner {
     /// One planning iteration from `state` under `reward`.
     fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError>;
-    /// The nominal plan's controls at time `t` into `u`.
-    fn action(&self, t: f64, u: &mut [f64]);
+    /// The plan's controls in `state` (at its time) into `u`. A sampling
+    /// planner reads only the time; a feedback policy reads the state too.
+    fn action(&self, state: &Data, u: &mut [f64]);
     /// Return of the nominal plan at the last iteration (for reports).
     fn nominal_return(&self) -> f64;
+    /// Physics steps taken in rollouts and derivatives so far.
+    fn rollout_steps(&self) -> u64;
 }
 
-/// Predictive-sampling settings, readable from TOML. Every field has a
+/// Which planner runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Predictive sampling: noisy spline candidates, the best kept.
+    #[default]
+    Sampling,
+    /// iLQG: finite-difference derivatives, a backward pass, a line
+    /// search, and a feedback policy.
+    Ilqg,
+}
+
+/// Planner settings, readable from TOML. Every field has a
 /// default per robot ([`PlannerSettings::quadruped`],
 /// [`PlannerSettings::manipulator`]); a TOML file may set any subset.
 ///
@@ -29,6 +46,8 @@ pub trait Planner {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerSettings {
+    /// The planner: `"sampling"` or `"ilqg"`.
+    pub method: Method,
     /// Rollouts per iteration, the unchanged nominal included.
     pub samples: usize,
     /// Spline knots over the horizon.
@@ -40,6 +59,9 @@ pub struct PlannerSettings {
     pub noise: f64,
     /// Simulated time between planning iterations (s).
     pub control_interval: f64,
+    /// iLQG only: the time each control is held in its plan (s), as MuJoCo
+    /// MPC's `agent_timestep`; derivatives are taken once per such step.
+    pub ilqg_step: f64,
     /// Worker threads for rollouts (0: one per core).
     pub threads: usize,
 }
@@ -60,7 +82,9 @@ impl PlannerSettings {
             horizon: 0.35,
             noise: 0.04,
             control_interval: 0.02,
+            ilqg_step: 0.01,
             threads: 0,
+            method: Method::Sampling,
         }
     }
 
@@ -72,7 +96,9 @@ impl PlannerSettings {
             horizon: 0.4,
             noise: 0.06,
             control_interval: 0.02,
+            ilqg_step: 0.01,
             threads: 0,
+            method: Method::Sampling,
         }
     }
 
@@ -110,6 +136,9 @@ impl PlannerSettings {
         }
         if !(self.control_interval.is_finite() && self.control_interval > 0.0) {
             return bad("control_interval must be positive");
+        }
+        if !(self.ilqg_step.is_finite() && self.ilqg_step > 0.0 && self.ilqg_step <= self.horizon) {
+            return bad("ilqg_step must be positive and at most the horizon");
         }
         Ok(())
     }

@@ -6,8 +6,9 @@ use std::time::{Duration, Instant};
 use mujoco_rs::prelude::MjData;
 use serde::Serialize;
 
+use super::ilqg::Ilqg;
 use super::sampling::PredictiveSampling;
-use super::{MpcError, MpcRobot, Planner, PlannerSettings};
+use super::{Method, MpcError, MpcRobot, Planner, PlannerSettings};
 use crate::runtime::Plan;
 
 /// One recorded instant (every control interval).
@@ -116,7 +117,15 @@ pub fn run_programs(
     let mut data = MjData::new(&model);
     robot.reset(&model, &mut data, seed);
     let initial = robot.initial_controls(&model);
-    let mut planner = PredictiveSampling::new(&model, settings.clone(), &initial, seed)?;
+    let mut planner: Box<dyn Planner + '_> = match settings.method {
+        Method::Sampling => Box::new(PredictiveSampling::new(
+            &model,
+            settings.clone(),
+            &initial,
+            seed,
+        )?),
+        Method::Ilqg => Box::new(Ilqg::new(&model, settings.clone(), &initial)?),
+    };
     let rewards = plans
         .iter()
         .map(|p| robot.reward(&model, p))
@@ -159,7 +168,7 @@ pub fn run_programs(
             planner.iterate(&data, reward)?;
             stats.iterations += 1;
             for _ in 0..interval {
-                planner.action(data.time(), &mut u);
+                planner.action(&data, &mut u);
                 data.ctrl_mut().copy_from_slice(&u);
                 data.step();
             }
@@ -185,7 +194,7 @@ pub fn run_programs(
             break;
         }
     }
-    stats.rollout_steps = planner.rollout_steps;
+    stats.rollout_steps = planner.rollout_steps();
     stats.simulated = data.time();
     stats.wall = start.elapsed();
     Ok((traj, stats))

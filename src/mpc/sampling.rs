@@ -28,8 +28,7 @@ pub struct PredictiveSampling<'m> {
     workers: Vec<Data<'m>>,
     rng: ChaCha8Rng,
     nominal_return: f64,
-    /// Physics steps taken in rollouts, for throughput figures.
-    pub rollout_steps: u64,
+    rollout_steps: u64,
 }
 
 impl<'m> PredictiveSampling<'m> {
@@ -181,11 +180,15 @@ impl Planner for PredictiveSampling<'_> {
         Ok(())
     }
 
-    fn action(&self, t: f64, u: &mut [f64]) {
-        self.nominal.eval(t, u);
+    fn action(&self, state: &Data, u: &mut [f64]) {
+        self.nominal.eval(state.time(), u);
     }
 
     fn nominal_return(&self) -> f64 {
         self.nominal_return
+    }
+
+    fn rollout_steps(&self) -> u64 {
+        self.rollout_steps
     }
 }
