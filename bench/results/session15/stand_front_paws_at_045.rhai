@@ -1,0 +1,9 @@
+reset_reward();
+set_torso_targets(0.45, 0.8, 0.0, (), [0.0, 0.0], (), 0.0);
+set_feet_pos_parameters("front_left", 0.3, (), ());
+set_feet_pos_parameters("front_right", 0.3, (), ());
+execute_plan(1.5);
+set_torso_targets(0.65, 1.57, 0.0, (), [0.0, 0.0], (), 0.0);
+set_feet_pos_parameters("front_left", 0.45, (), ());
+set_feet_pos_parameters("front_right", 0.45, (), ());
+execute_plan(3.5);
