@@ -15,15 +15,11 @@
 //! seconds (MuJoCo MPC's `agent_timestep`), so the derivatives are taken
 //! per planning step rather than per physics step.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use mujoco_rs::prelude::{MjData, MjModel};
 use nalgebra::{DMatrix, DVector};
 
+use super::workers::{parallel, STATE};
 use super::{Data, MpcError, Planner, PlannerSettings, Reward};
-
-/// `mjSTATE_INTEGRATION`: everything `mj_step` reads.
-const STATE: u32 = 16383;
 
 /// Finite-difference step on states and controls.
 const EPS: f64 = 1e-6;
@@ -455,44 +451,6 @@ fn backward(
         gains[i] = gain;
     }
     Some((ks, gains))
-}
-
-/// Run `job(worker, index)` for every index in `0..n`, spread over the
-/// workers; results in index order, or an error if a worker panicked.
-fn parallel<'m, T: Send>(
-    workers: &mut [Data<'m>],
-    n: usize,
-    job: impl Fn(&mut Data<'m>, usize) -> T + Sync,
-) -> Result<Vec<T>, MpcError> {
-    let next = AtomicUsize::new(0);
-    let mut parts: Vec<(usize, T)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = workers
-            .iter_mut()
-            .map(|data| {
-                let (next, job) = (&next, &job);
-                scope.spawn(move || {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        if i >= n {
-                            break;
-                        }
-                        out.push((i, job(data, i)));
-                    }
-                    out
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_default())
-            .collect()
-    });
-    if parts.len() != n {
-        return Err(MpcError::Planner("iLQG: a worker thread stopped".into()));
-    }
-    parts.sort_by_key(|p| p.0);
-    Ok(parts.into_iter().map(|p| p.1).collect())
 }
 
 impl Planner for Ilqg<'_> {

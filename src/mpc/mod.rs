@@ -30,6 +30,7 @@ pub mod sampling;
 pub mod spline;
 pub mod tasks;
 pub mod video;
+mod workers;
 
 pub use planner::{Method, Planner, PlannerSettings};
 pub use reward::{Reward, Term};

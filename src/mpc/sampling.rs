@@ -4,17 +4,13 @@
 //! parallel, keep the best.
 
 use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::spline::Spline;
+use super::workers::{parallel, STATE};
 use super::{Data, MpcError, Planner, PlannerSettings, Reward};
 use crate::rng::gaussian;
-
-/// `mjSTATE_INTEGRATION`: everything `mj_step` reads.
-const STATE: u32 = 16383;
 
 /// The planner. It borrows the model, and keeps one `MjData` per worker
 /// so rollouts never allocate.
@@ -135,36 +131,10 @@ impl Planner for PredictiveSampling<'_> {
         let dt = self.model.opt().timestep;
         let steps = (self.settings.horizon / dt).round().max(1.0) as usize;
         self.sample_candidates(state.time());
-        // Workers take candidates one at a time from a shared counter, so a
-        // rollout slowed by contacts does not leave the other worker idle.
-        let next = AtomicUsize::new(0);
         let candidates = &self.candidates;
-        let results: Vec<Vec<(usize, f64)>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = self
-                .workers
-                .iter_mut()
-                .map(|data| {
-                    let next = &next;
-                    scope.spawn(move || {
-                        let mut out = Vec::new();
-                        loop {
-                            let i = next.fetch_add(1, Ordering::Relaxed);
-                            let Some(plan) = candidates.get(i) else { break };
-                            out.push((i, rollout(data, state, plan, reward, steps, dt)));
-                        }
-                        out
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().unwrap_or_default())
-                .collect()
-        });
-        self.returns.fill(f64::NEG_INFINITY);
-        for (i, r) in results.into_iter().flatten() {
-            self.returns[i] = r;
-        }
+        self.returns = parallel(&mut self.workers, candidates.len(), |data, i| {
+            rollout(data, state, &candidates[i], reward, steps, dt)
+        })?;
         self.rollout_steps += (steps * self.candidates.len()) as u64;
         let (best, &value) = self
             .returns
