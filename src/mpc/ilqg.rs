@@ -144,14 +144,7 @@ impl<'m> Ilqg<'m> {
         settings: PlannerSettings,
         initial: &[f64],
     ) -> Result<Self, MpcError> {
-        settings.validate()?;
-        let nu = model.ffi().nu as usize;
-        if initial.len() != nu {
-            return Err(MpcError::Settings(format!(
-                "{} initial controls for {nu} actuators",
-                initial.len()
-            )));
-        }
+        settings.validate_start(model, initial)?;
         let dt = model.opt().timestep;
         let sub = (settings.ilqg_step / dt).round().max(1.0) as usize;
         let steps = (settings.horizon / (sub as f64 * dt)).round().max(1.0) as usize;

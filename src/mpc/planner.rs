@@ -1,5 +1,6 @@
 //! The planner interface and its settings.
 
+use mujoco_rs::prelude::MjModel;
 use serde::{Deserialize, Serialize};
 
 use super::{Data, MpcError, Reward};
@@ -139,6 +140,21 @@ impl PlannerSettings {
         }
         if !(self.ilqg_step.is_finite() && self.ilqg_step > 0.0 && self.ilqg_step <= self.horizon) {
             return bad("ilqg_step must be positive and at most the horizon");
+        }
+        Ok(())
+    }
+
+    /// Reject settings, or a start, a planner cannot use on `model`: the
+    /// settings must be valid and there must be one initial control per
+    /// actuator.
+    pub(super) fn validate_start(&self, model: &MjModel, initial: &[f64]) -> Result<(), MpcError> {
+        self.validate()?;
+        let nu = model.ffi().nu as usize;
+        if initial.len() != nu {
+            return Err(MpcError::Settings(format!(
+                "{} initial controls for {nu} actuators",
+                initial.len()
+            )));
         }
         Ok(())
     }

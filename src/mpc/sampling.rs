@@ -35,14 +35,7 @@ impl<'m> PredictiveSampling<'m> {
         initial: &[f64],
         seed: u64,
     ) -> Result<Self, MpcError> {
-        settings.validate()?;
-        let nu = model.ffi().nu as usize;
-        if initial.len() != nu {
-            return Err(MpcError::Settings(format!(
-                "{} initial controls for {nu} actuators",
-                initial.len()
-            )));
-        }
+        settings.validate_start(model, initial)?;
         let ranges = model.actuator_ctrlrange().to_vec();
         // Noise is a fraction of each range and every sample is clamped
         // into it, so an actuator without one would never move.
