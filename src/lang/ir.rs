@@ -200,14 +200,18 @@ pub enum Stmt {
     Assign(Place, Option<BinOp>, TExpr),
     /// An expression evaluated for its effect.
     Expr(TExpr),
-    /// `for var in start..end` (end exclusive, both constant).
+    /// `for var in start..end` or `start..=end` (both constant).
     For {
         /// Loop variable (int).
         var: LocalId,
         /// First value.
         start: i64,
-        /// One past the last value.
+        /// The last value when `inclusive`, else one past it. Kept as
+        /// written: `i64::MAX..=i64::MAX` runs once, and `end + 1` would
+        /// overflow.
         end: i64,
+        /// `..=` rather than `..`.
+        inclusive: bool,
         /// Body.
         body: Block,
     },
@@ -360,9 +364,11 @@ impl Printer<'_> {
                 var,
                 start,
                 end,
+                inclusive,
                 body,
             } => {
-                write!(out, "for {} in {start}..{end} ", self.name(*var))?;
+                let dots = if *inclusive { "..=" } else { ".." };
+                write!(out, "for {} in {start}{dots}{end} ", self.name(*var))?;
                 self.block(out, body, depth)?;
             }
             Stmt::Break => out.push_str("break;"),
@@ -507,6 +513,20 @@ pub fn swizzle(name: &str) -> Option<(u16, u16)> {
         "xyz" => (0, 3),
         _ => return None,
     })
+}
+
+/// How many times `for _ in start..end` (or `..=`) runs, as Rhai counts.
+///
+/// ```
+/// use lingo::lang::ir::trip_count;
+/// assert_eq!(trip_count(0, 3, false), 3);
+/// assert_eq!(trip_count(i64::MAX, i64::MAX, true), 1);
+/// assert_eq!(trip_count(i64::MIN, i64::MAX, true), u64::MAX); // saturates
+/// assert_eq!(trip_count(5, 3, false), 0);
+/// ```
+pub fn trip_count(start: i64, end: i64, inclusive: bool) -> u64 {
+    let n = i128::from(end) - i128::from(start) + i128::from(inclusive);
+    u64::try_from(n.max(0)).unwrap_or(u64::MAX)
 }
 
 /// Call `f` on every expression in a block, depth first.

@@ -95,9 +95,13 @@ impl<'a> Checker<'a> {
             format!("cannot find function `{name}`"),
         )
         .with_label("not a builtin, a schema function or a helper");
-        let mut candidates: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
-        candidates.extend(self.schema.functions.iter().map(|f| f.name.as_str()));
-        candidates.extend(self.fns.keys().map(String::as_str));
+        let search = self.take_suggestion();
+        let mut candidates: Vec<&str> = Vec::new();
+        if search {
+            candidates.extend(BUILTINS.iter().map(|b| b.name));
+            candidates.extend(self.schema.functions.iter().map(|f| f.name.as_str()));
+            candidates.extend(self.fns.keys().map(String::as_str));
+        }
         let alias = ALIASES.iter().find(|(a, _)| *a == name).map(|(_, b)| *b);
         if let Some(target) = alias
             .filter(|t| *t != "zeros")
@@ -198,6 +202,9 @@ impl<'a> Checker<'a> {
             }
         }
         let types: Vec<Ty> = args.iter().map(|a| a.ty).collect();
+        if !self.may_instantiate(name, &types, span) {
+            return error_expr(span);
+        }
         match self.instantiate(name, types, false, None) {
             Some((index, ret)) if ret != Ty::Error => TExpr {
                 kind: Expr::Call(index, args),
@@ -386,12 +393,21 @@ impl<'a> Checker<'a> {
                 raw_iter.next().map(Arg::Raw)
             };
             let value = match arg {
+                // `Schema::validate` admits defaults only on numbers.
                 None => {
                     let d = param.default.unwrap_or(0.0);
-                    TExpr {
-                        kind: Expr::Float(d),
-                        ty: Ty::Float,
-                        span,
+                    if param.ty == ValueType::Int {
+                        TExpr {
+                            kind: Expr::Int(d as i64),
+                            ty: Ty::Int,
+                            span,
+                        }
+                    } else {
+                        TExpr {
+                            kind: Expr::Float(d),
+                            ty: Ty::Float,
+                            span,
+                        }
                     }
                 }
                 Some(arg) => match self.schema_arg(cx, &decl, param, arg) {
@@ -448,6 +464,19 @@ impl<'a> Checker<'a> {
                     Expr::ToFloat(ref i) => self.const_int(cx, i).map(|i| i as f64),
                     _ => None,
                 };
+                let most = self.schema.max_plan_seconds;
+                if let Some(x) = value.filter(|x| *x > most) {
+                    self.error(
+                        Diagnostic::error(
+                            Code::PlanLimit,
+                            d.span,
+                            format!("a plan of {x} s is longer than the {most} s {} allows", self.schema.name),
+                        )
+                        .with_label("too long")
+                        .with_help("a task plans a few seconds; give the duration in seconds, e.g. `execute_plan(4)`"),
+                    );
+                    return error_expr(span);
+                }
                 if let Some(x) = value.filter(|x| x.is_nan() || *x <= 0.0) {
                     self.error(
                         Diagnostic::error(

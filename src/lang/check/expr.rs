@@ -259,7 +259,7 @@ impl<'a> Checker<'a> {
             }
         } else if is_input {
             d = d.with_help(format!("`{name}` is an input; pass it to `{}` as an argument (helpers see only their parameters)", cx.name));
-        } else {
+        } else if self.take_suggestion() {
             let mut names = cx.visible_names();
             if cx.is_entry {
                 names.extend(self.schema.inputs.iter().map(|i| i.name.clone()));

@@ -6,9 +6,9 @@
 //! parameters are typed by the schema. Every diagnostic carries a span and,
 //! where the repair is mechanical, a fix.
 
-mod bound;
 mod call;
 mod expr;
+mod flow;
 mod stmt;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -17,10 +17,18 @@ use rhai::{ASTNode, Position, AST};
 
 use super::builtins;
 use super::diagnostic::{Code, Diagnostic};
-use super::ir::{Block, Function, Local, LocalId, Program, TExpr};
-use super::schema::{ProgramKind, Schema};
+use super::ir::{Block, Function, Local, LocalId, Program, Stmt, TExpr};
+use super::schema::{FunctionKind, ProgramKind, Schema};
 use super::source::{SourceText, Span};
 use super::types::Ty;
+
+/// Most argument-type lists one helper is checked for. Real programs call
+/// a helper with one or two (a float or an int literal).
+const MAX_INSTANCES_PER_HELPER: usize = 8;
+
+/// Most helper instances in one program: bounds checking work to a small
+/// multiple of the source's size.
+const MAX_INSTANCES: usize = 128;
 
 /// A script function as rhai parsed it.
 struct FnDef<'a> {
@@ -37,6 +45,9 @@ struct FnCx {
     name: String,
     locals: Vec<Local>,
     scopes: Vec<Vec<(String, LocalId)>>,
+    /// Each visible name's locals, innermost last: lookups were a walk of
+    /// every scope, quadratic in a program of thousands of locals.
+    visible: HashMap<String, Vec<LocalId>>,
     /// Values of `const` integers, for `zeros(N)` and `0..N`.
     consts: HashMap<LocalId, i64>,
     /// Span of an integer literal initialising a local, to fix `let x = 0`.
@@ -55,6 +66,7 @@ impl FnCx {
             name: name.to_string(),
             locals: Vec::new(),
             scopes: vec![Vec::new()],
+            visible: HashMap::new(),
             consts: HashMap::new(),
             int_inits: HashMap::new(),
             returns: Vec::new(),
@@ -73,17 +85,25 @@ impl FnCx {
         });
         if let Some(scope) = self.scopes.last_mut() {
             scope.push((name.to_string(), id));
+            self.visible.entry(name.to_string()).or_default().push(id);
         }
         id
     }
 
+    fn push_scope(&mut self) {
+        self.scopes.push(Vec::new());
+    }
+
+    fn pop_scope(&mut self) {
+        for (name, _) in self.scopes.pop().unwrap_or_default() {
+            if let Some(ids) = self.visible.get_mut(&name) {
+                ids.pop();
+            }
+        }
+    }
+
     fn lookup(&self, name: &str) -> Option<LocalId> {
-        self.scopes
-            .iter()
-            .rev()
-            .flat_map(|s| s.iter().rev())
-            .find(|(n, _)| n == name)
-            .map(|(_, id)| *id)
+        self.visible.get(name).and_then(|ids| ids.last().copied())
     }
 
     fn visible_names(&self) -> Vec<String> {
@@ -102,9 +122,19 @@ pub(crate) struct Checker<'a> {
     fns: BTreeMap<String, FnDef<'a>>,
     instances: Vec<Option<Function>>,
     instance_keys: HashMap<(String, Vec<Ty>), usize>,
+    /// Instances of each helper, for the cap.
+    instance_counts: HashMap<String, usize>,
+    instance_overflow_reported: HashSet<String>,
     used: HashSet<String>,
     diags: Vec<Diagnostic>,
+    /// "Did you mean" searches left: each compares a name with every
+    /// visible one, so thousands of unknown names took minutes.
+    suggestions_left: usize,
 }
+
+/// Unknown names that get a "did you mean"; past these, a program is not
+/// a near miss.
+const MAX_SUGGESTIONS: usize = 64;
 
 /// Check `ast` (parsed from `src`) against `schema`.
 pub(crate) fn check(
@@ -118,8 +148,11 @@ pub(crate) fn check(
         fns: BTreeMap::new(),
         instances: Vec::new(),
         instance_keys: HashMap::new(),
+        instance_counts: HashMap::new(),
+        instance_overflow_reported: HashSet::new(),
         used: HashSet::new(),
         diags: Vec::new(),
+        suggestions_left: MAX_SUGGESTIONS,
     };
     // One AST per script function, sharing the function definitions: the
     // only exact way to reach a body, since rhai does not export the type
@@ -163,14 +196,18 @@ pub(crate) fn check(
         op_bound: 0,
         schema_functions: schema.functions.iter().map(|f| f.name.clone()).collect(),
     };
-    program.op_bound = bound::operation_bound(&program);
+    program.op_bound = super::bound::operation_bound(&program);
     let mut diags = checker.diags;
+    for f in &program.functions {
+        flow::check_function(f, &mut diags);
+    }
     // A closure is reported both as a function pointer and as an anonymous
     // function; one error per line says it.
     let mut closure_lines = HashSet::new();
     diags.sort_by_key(|d| d.span.start);
     diags.retain(|d| d.code != Code::Closure || closure_lines.insert(src.line_col(d.span.start).0));
-    if program.op_bound > schema.max_operations {
+    // A saturated bound is "more than can be counted", whatever the budget.
+    if program.op_bound == u64::MAX || program.op_bound > schema.max_operations {
         diags.push(
             Diagnostic::error(
                 Code::OperationBound,
@@ -212,6 +249,13 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
+    /// Whether one more "did you mean" search may run.
+    fn take_suggestion(&mut self) -> bool {
+        let left = self.suggestions_left > 0;
+        self.suggestions_left = self.suggestions_left.saturating_sub(1);
+        left
+    }
+
     /// Collect script functions and the top-level statements. Function
     /// bodies are only reachable through `AST::walk` (rhai does not export
     /// their payload type), so each walked top-level statement is assigned
@@ -236,10 +280,7 @@ impl<'a> Checker<'a> {
         defs.sort_by_key(|(_, start, _)| (start.line(), start.position()));
         for (def, start, body) in defs {
             let name = def.name.to_string();
-            let name_span = self.fn_name_span(&name, start);
-            let params_close = self.src.text()[name_span.end..]
-                .find(')')
-                .map(|i| name_span.end + i);
+            let (name_span, params_close) = self.fn_header(&name, start);
             if name.starts_with("anon$") {
                 self.error(
                     Diagnostic::error(
@@ -289,15 +330,32 @@ impl<'a> Checker<'a> {
         ast.statements().iter().collect()
     }
 
-    /// The span of `name` in `fn name(` nearest before a body position.
-    fn fn_name_span(&self, name: &str, body_start: Position) -> Span {
+    /// The span of `name` in `fn name(...)` and the offset of the `)`
+    /// closing its parameters, found from the body's position: the `)` is
+    /// the last one before the body's `{`, the `(` the last one before it
+    /// (parameters hold no parentheses), the name the word before that.
+    /// Searching the text for "fn name" missed `fn  name` and `fn\tname`,
+    /// and a fix then added parameters inside the body.
+    fn fn_header(&self, name: &str, body_start: Position) -> (Span, Option<usize>) {
         let text = self.src.text();
         let limit = self.src.span_at(body_start).start.min(text.len());
-        let needle = format!("fn {name}");
-        match text[..limit].rfind(&needle) {
-            Some(i) => Span::new(i + 3, i + 3 + name.len()),
-            None => Span::point(limit),
-        }
+        let head = &text[..limit];
+        let Some(close) = head.rfind(')') else {
+            return (Span::point(limit), None);
+        };
+        let Some(open) = head[..close].rfind('(') else {
+            return (Span::point(limit), Some(close));
+        };
+        let before = head[..open].trim_end();
+        let word_start = before
+            .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .map_or(0, |i| i + 1);
+        let span = if &before[word_start..] == name {
+            Span::new(word_start, before.len())
+        } else {
+            Span::point(open)
+        };
+        (span, Some(close))
     }
 
     /// Report every cycle in the call graph; true when there was one.
@@ -515,8 +573,28 @@ impl<'a> Checker<'a> {
             body: checked.block,
             ret: Ty::Unit,
         };
-        let plans = self.plan_calls(&function);
+        let plans = self.plan_bound(&function.body, &mut HashMap::new());
         self.instances[index] = Some(function);
+        if plans > u64::from(self.schema.max_plans) {
+            let end = self.src.text().trim_end().len();
+            self.error(
+                Diagnostic::error(
+                    Code::PlanLimit,
+                    Span::point(end.min(self.src.text().len())),
+                    if plans == u64::MAX {
+                        "the program may plan more times than can be counted".to_string()
+                    } else {
+                        format!("the program may plan up to {plans} times")
+                    },
+                )
+                .with_label("too many plans")
+                .with_note(format!(
+                    "{} allows at most {} `execute_plan` calls in one program",
+                    self.schema.name, self.schema.max_plans
+                ))
+                .with_help("a task takes a few plans; call `execute_plan` outside loops"),
+            );
+        }
         // Only schemas with a planning call need one (the Code-as-Policies
         // baselines run their commands directly).
         let has_plan = self
@@ -549,27 +627,119 @@ impl<'a> Checker<'a> {
         index
     }
 
-    fn plan_calls(&self, f: &Function) -> usize {
-        let plan_fns: Vec<usize> = self
-            .schema
-            .functions
-            .iter()
-            .enumerate()
-            .filter(|(_, d)| d.kind == super::schema::FunctionKind::Plan)
-            .map(|(i, _)| i)
-            .collect();
-        let mut n = 0;
-        let mut called = Vec::new();
-        super::ir::visit_exprs(&f.body, &mut |e: &TExpr| match &e.kind {
-            super::ir::Expr::Schema(i, _) if plan_fns.contains(i) => n += 1,
-            super::ir::Expr::Call(i, _) => called.push(*i),
-            _ => {}
-        });
-        n + called
-            .into_iter()
-            .filter_map(|i| self.instances.get(i).and_then(Option::as_ref))
-            .map(|f| self.plan_calls(f))
-            .sum::<usize>()
+    /// An upper bound on the plans one run makes: loops multiply, an `if`
+    /// takes its larger branch. Each helper instance is counted once
+    /// (helpers that call the previous one twice once took exponential
+    /// time here).
+    fn plan_bound(&self, b: &Block, memo: &mut HashMap<usize, u64>) -> u64 {
+        let mut n: u64 = 0;
+        for st in &b.stmts {
+            let c = match st {
+                Stmt::Let(_, e) | Stmt::Expr(e) | Stmt::Return(e) => self.plan_bound_expr(e, memo),
+                Stmt::Assign(place, _, e) => {
+                    let i = match place {
+                        super::ir::Place::Index(_, i) => self.plan_bound_expr(i, memo),
+                        _ => 0,
+                    };
+                    i.saturating_add(self.plan_bound_expr(e, memo))
+                }
+                Stmt::For {
+                    start,
+                    end,
+                    inclusive,
+                    body,
+                    ..
+                } => super::ir::trip_count(*start, *end, *inclusive)
+                    .saturating_mul(self.plan_bound(body, memo)),
+                Stmt::Break | Stmt::Continue => 0,
+            };
+            n = n.saturating_add(c);
+        }
+        if let Some(t) = &b.tail {
+            n = n.saturating_add(self.plan_bound_expr(t, memo));
+        }
+        n
+    }
+
+    fn plan_bound_expr(&self, e: &TExpr, memo: &mut HashMap<usize, u64>) -> u64 {
+        use super::ir::Expr as E;
+        let kids = |this: &Self, items: &[TExpr], memo: &mut HashMap<usize, u64>| {
+            items
+                .iter()
+                .map(|x| this.plan_bound_expr(x, memo))
+                .fold(0u64, u64::saturating_add)
+        };
+        match &e.kind {
+            E::Schema(i, args) => {
+                let own = u64::from(self.schema.functions[*i].kind == FunctionKind::Plan);
+                own.saturating_add(kids(self, args, memo))
+            }
+            E::Call(i, args) => {
+                let callee = match memo.get(i) {
+                    Some(&c) => c,
+                    None => {
+                        memo.insert(*i, 0); // no recursion; be safe if there were
+                        let c = self
+                            .instances
+                            .get(*i)
+                            .and_then(Option::as_ref)
+                            .map_or(0, |f| self.plan_bound(&f.body, memo));
+                        memo.insert(*i, c);
+                        c
+                    }
+                };
+                callee.saturating_add(kids(self, args, memo))
+            }
+            E::VecLit(items) | E::Builtin(_, items) => kids(self, items, memo),
+            E::ToFloat(x) | E::Neg(x) | E::Not(x) | E::Swizzle { base: x, .. } => {
+                self.plan_bound_expr(x, memo)
+            }
+            E::Binary(_, a, b) | E::And(a, b) | E::Or(a, b) | E::Index(a, b) => self
+                .plan_bound_expr(a, memo)
+                .saturating_add(self.plan_bound_expr(b, memo)),
+            E::If(c, t, f) => {
+                let branch = self.plan_bound(t, memo).max(self.plan_bound(f, memo));
+                self.plan_bound_expr(c, memo).saturating_add(branch)
+            }
+            E::Block(b) => self.plan_bound(b, memo),
+            _ => 0,
+        }
+    }
+
+    /// Whether a call of `name` with `types` may be typed: each new list of
+    /// argument types checks the body again, so both the instances of one
+    /// helper and all instances are capped (a chain of helpers each calling
+    /// the previous with two type lists would double at every level).
+    fn may_instantiate(&mut self, name: &str, types: &[Ty], span: Span) -> bool {
+        if self
+            .instance_keys
+            .contains_key(&(name.to_string(), types.to_vec()))
+        {
+            return true;
+        }
+        let of_this = self.instance_counts.get(name).copied().unwrap_or(0);
+        let (over, what) = if of_this >= MAX_INSTANCES_PER_HELPER {
+            (true, format!("`{name}` is called with {} different lists of argument types; lingo types a helper at most {MAX_INSTANCES_PER_HELPER} ways", of_this + 1))
+        } else if self.instances.len() >= MAX_INSTANCES {
+            (true, format!("the helpers are called with more than {MAX_INSTANCES} different lists of argument types in all"))
+        } else {
+            (false, String::new())
+        };
+        if over {
+            if self.instance_overflow_reported.insert(name.to_string()) {
+                self.error(
+                    Diagnostic::error(Code::TooManyInstances, span, what)
+                        .with_label(format!(
+                            "called with ({})",
+                            types.iter().map(Ty::to_string).collect::<Vec<_>>().join(", ")
+                        ))
+                        .with_help("pass floats where a helper takes numbers (`1.0`, not `1`), so every call has the same types"),
+                );
+            }
+            return false;
+        }
+        *self.instance_counts.entry(name.to_string()).or_default() += 1;
+        true
     }
 
     /// The instance of `name` for these argument types, checking its body

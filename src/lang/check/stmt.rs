@@ -18,7 +18,7 @@ pub(super) struct Checked {
 impl<'a> Checker<'a> {
     /// Check a block; its last statement, if an expression, is its value.
     pub(super) fn block(&mut self, cx: &mut FnCx, stmts: &[&'a RStmt]) -> Checked {
-        cx.scopes.push(Vec::new());
+        cx.push_scope();
         let mut block = Block::default();
         let last = stmts.iter().rposition(|s| !matches!(s, RStmt::Noop(_)));
         for (i, s) in stmts.iter().enumerate() {
@@ -28,7 +28,7 @@ impl<'a> Checker<'a> {
                 self.stmt(cx, s, &mut block.stmts);
             }
         }
-        cx.scopes.pop();
+        cx.pop_scope();
         let diverges = diverges(&block);
         let ty = block.tail.as_ref().map_or(Ty::Unit, |t| t.ty);
         Checked {
@@ -437,20 +437,13 @@ impl<'a> Checker<'a> {
                 let a = self.expr(cx, &call.args[0]);
                 let b = self.expr(cx, &call.args[1]);
                 match (self.const_int(cx, &a), self.const_int(cx, &b)) {
-                    (Some(s), Some(e)) => Some((
-                        s,
-                        if call.name == "..=" {
-                            e.saturating_add(1)
-                        } else {
-                            e
-                        },
-                    )),
+                    (Some(s), Some(e)) => Some((s, e, call.name == "..=")),
                     _ => None,
                 }
             }
             _ => None,
         };
-        let Some((start, end)) = range else {
+        let Some((start, end, inclusive)) = range else {
             let range_span = self.span(fc.expr.start_position());
             self.error(
                 Diagnostic::error(
@@ -464,17 +457,18 @@ impl<'a> Checker<'a> {
             );
             return;
         };
-        cx.scopes.push(Vec::new());
+        cx.push_scope();
         let id = cx.declare(&var.name, Ty::Int, false);
         cx.loop_depth += 1;
         let stmts: Vec<&RStmt> = fc.body.statements().iter().collect();
         let body = self.block(cx, &stmts);
         cx.loop_depth -= 1;
-        cx.scopes.pop();
+        cx.pop_scope();
         out.push(Stmt::For {
             var: id,
             start,
-            end: end.max(start),
+            end,
+            inclusive,
             body: body.block,
         });
     }

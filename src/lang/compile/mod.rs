@@ -42,6 +42,11 @@ pub enum ArgValue {
     Unset,
 }
 
+/// Most setter, reset and plan calls one run of a reward program records:
+/// 64 plans of 1,024 terms each fit; a loop of setters within the operation
+/// budget would otherwise hold up to a million calls.
+pub const MAX_RECORDED_CALLS: usize = 1 << 16;
+
 /// One executed call of a setter, reset or plan function.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RecordedCall {
@@ -85,6 +90,24 @@ pub enum ExecError {
         /// Where.
         span: Span,
     },
+    /// The run went past the program's static operation bound. The bound
+    /// is proven by the checker, so this is the second wall: it means a
+    /// bug in lingo, never a slow program.
+    #[error("the program ran more loop trips than its bound of {bound}")]
+    OperationBudget {
+        /// The trip bound.
+        bound: u64,
+        /// The loop where the budget ran out.
+        span: Span,
+    },
+    /// A reward program made more reward-API calls than are recorded.
+    #[error("more than {limit} reward-API calls in one run")]
+    TooManyCalls {
+        /// The limit ([`MAX_RECORDED_CALLS`]).
+        limit: usize,
+        /// The call that went over.
+        span: Span,
+    },
     /// A host primitive reported an error.
     #[error("host function `{name}` failed: {message}")]
     Host {
@@ -105,6 +128,8 @@ impl ExecError {
             | ExecError::DivisionByZero { span }
             | ExecError::NegativePower { span }
             | ExecError::IndexOutOfRange { span, .. }
+            | ExecError::OperationBudget { span, .. }
+            | ExecError::TooManyCalls { span, .. }
             | ExecError::Host { span, .. } => *span,
         }
     }
@@ -135,6 +160,10 @@ pub struct Frame {
     /// Boxed so that clearing it each call writes one word.
     pub(crate) err: Option<Box<ExecError>>,
     pub(crate) calls: Vec<RecordedCall>,
+    /// Loop trips made so far in this call.
+    pub(crate) ops: u64,
+    /// The program's trip bound (`bound`): past it, the run stops.
+    pub(crate) budget: u64,
 }
 
 impl Frame {
@@ -191,6 +220,28 @@ impl Frame {
     #[inline]
     pub(crate) fn store_into(&self, src: usize, out: &mut [f64]) {
         copy_short(out, &self.f[src..src + out.len()]);
+    }
+
+    /// Loop trips the last run made, which the second wall counts: never
+    /// more than the program's static trip bound, itself at most its
+    /// operation bound ([`crate::lang::ir::Program::op_bound`]).
+    pub fn operations(&self) -> u64 {
+        self.ops
+    }
+
+    /// Charge one loop trip; false when the budget is spent (the error is
+    /// set and the loop must stop).
+    #[inline(always)]
+    pub(crate) fn charge(&mut self, span: Span) -> bool {
+        self.ops += 1;
+        if self.ops > self.budget {
+            self.fail(ExecError::OperationBudget {
+                bound: self.budget,
+                span,
+            });
+            return false;
+        }
+        true
     }
 
     pub(crate) fn fail(&mut self, e: ExecError) {
@@ -262,6 +313,7 @@ impl Compiled {
     #[inline]
     pub fn run(&self, frame: &mut Frame) -> Result<(), ExecError> {
         frame.err = None;
+        frame.ops = 0;
         (self.entry)(frame);
         match frame.err.take() {
             None => Ok(()),
@@ -277,7 +329,34 @@ impl Compiled {
 
 /// Compile a checked program.
 pub fn compile(program: &Program, schema: &Schema) -> Result<Compiled, CompileError> {
+    compile_with(program, schema, Options::default())
+}
+
+/// How to compile. Only for measuring what the run-time wall costs
+/// (`cargo bench --bench language`): a program compiled without it still
+/// has its static bound, but nothing checks it at run time.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Charge each loop trip against the static bound (the second wall).
+    pub charge_loops: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self { charge_loops: true }
+    }
+}
+
+/// [`compile`] with [`Options`].
+#[doc(hidden)]
+pub fn compile_with(
+    program: &Program,
+    schema: &Schema,
+    options: Options,
+) -> Result<Compiled, CompileError> {
     let mut c = stmt::Compiler::new(program, schema);
+    c.charge_loops = options.charge_loops;
     c.layout();
     let entry = c.function_body(program.entry)?;
     let entry_fn = &program.functions[program.entry];
@@ -292,7 +371,8 @@ pub fn compile(program: &Program, schema: &Schema) -> Result<Compiled, CompileEr
         })
         .collect();
     let ret = (c.ret_slot(program.entry), entry_fn.ret);
-    let frame = c.into_frame();
+    let mut frame = c.into_frame();
+    frame.budget = super::bound::trip_bound(program);
     Ok(Compiled {
         entry,
         params,

@@ -5,12 +5,14 @@ use std::sync::Arc;
 
 use super::scalar::{float_arith, float_compare, int_arith, int_compare, CB, CF, CI};
 use super::vector::{self, Operand, CV, V};
-use super::{unsupported, ArgValue, CompileError, ExecError, Frame, RecordedCall, Slot};
+use super::{
+    unsupported, ArgValue, CompileError, ExecError, Frame, RecordedCall, Slot, MAX_RECORDED_CALLS,
+};
 use crate::lang::builtins::{self, Builtin, UnaryFn};
 use crate::lang::ir::{BinOp, Block, Expr, LocalId, Place, Program, Stmt, TExpr};
-use crate::lang::schema::{FunctionKind, HostArg, Schema};
+use crate::lang::schema::{FunctionKind, HostArg, Schema, MAX_PARAMS};
 use crate::lang::source::Span;
-use crate::lang::types::Ty;
+use crate::lang::types::{Ty, MAX_VECTOR_DIM};
 
 /// How a statement ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,6 +44,8 @@ pub(crate) struct Compiler<'p> {
     init_f: Vec<f64>,
     ni: usize,
     bodies: Vec<Option<S>>,
+    /// Whether loops charge their trips (always, but for measuring).
+    pub charge_loops: bool,
 }
 
 impl<'p> Compiler<'p> {
@@ -54,6 +58,7 @@ impl<'p> Compiler<'p> {
             init_f: Vec::new(),
             ni: 0,
             bodies: vec![None; program.functions.len()],
+            charge_loops: true,
         }
     }
 
@@ -111,6 +116,8 @@ impl<'p> Compiler<'p> {
             i: vec![0; self.ni].into_boxed_slice(),
             err: None,
             calls: Vec::new(),
+            ops: 0,
+            budget: 0,
         }
     }
 
@@ -200,22 +207,26 @@ impl<'p> Compiler<'p> {
                 var,
                 start,
                 end,
+                inclusive,
                 body,
             } => {
                 let v = self.islot(fi, *var);
+                // The second wall: each trip charges one against the trip
+                // bound (see `bound`), so a loop can never outrun the
+                // bound even if the bound were wrong. One add and one
+                // compare a trip; the language benchmark measures it.
+                let charge = self.charge_loops;
+                let span = body
+                    .tail
+                    .as_ref()
+                    .map_or_else(|| Span::point(0), |t| t.span);
                 let body = self.block(fi, body)?;
-                let (start, end) = (*start, *end);
-                s(move |f| {
-                    for i in start..end {
-                        f.i[v] = i;
-                        match body(f) {
-                            Flow::Break => break,
-                            Flow::Return => return Flow::Return,
-                            Flow::Normal | Flow::Continue => {}
-                        }
-                    }
-                    Flow::Normal
-                })
+                let range = (*start, *end, *inclusive);
+                if charge {
+                    for_loop::<true>(range, v, body, span)
+                } else {
+                    for_loop::<false>(range, v, body, span)
+                }
             }
             Stmt::Break => s(|_| Flow::Break),
             Stmt::Continue => s(|_| Flow::Continue),
@@ -982,6 +993,12 @@ impl<'p> Compiler<'p> {
             .cloned()
             .ok_or_else(|| CompileError::UnboundHost(decl.name.clone()))?;
         let name = decl.name.clone();
+        if args.len() > MAX_PARAMS {
+            return Err(unsupported(
+                &format!("a host call with more than {MAX_PARAMS} arguments"),
+                e,
+            ));
+        }
         let mut evals = Vec::new();
         let mut readers = Vec::new();
         for a in args {
@@ -1000,10 +1017,10 @@ impl<'p> Compiler<'p> {
                 ev(f);
             }
             // Fixed-size buffers: no allocation per call.
-            let mut out = [0.0f64; 64];
+            let mut out = [0.0f64; MAX_VECTOR_DIM as usize];
             let result = {
-                let mut host_args = [HostArg::Float(0.0); 16];
-                for (k, (slot, ty)) in readers.iter().enumerate().take(16) {
+                let mut host_args = [HostArg::Float(0.0); MAX_PARAMS];
+                for (k, (slot, ty)) in readers.iter().enumerate() {
                     host_args[k] = match (*slot, *ty) {
                         (Slot::F(a), Ty::Vec(n)) => HostArg::Vec(&f.f[a..a + n as usize]),
                         (Slot::F(a), _) => HostArg::Float(f.f[a]),
@@ -1012,7 +1029,7 @@ impl<'p> Compiler<'p> {
                         (Slot::None, _) => HostArg::Float(0.0),
                     };
                 }
-                host(&host_args[..readers.len().min(16)], &mut out[..width])
+                host(&host_args[..readers.len()], &mut out[..width])
             };
             match result {
                 Err(message) => f.fail(ExecError::Host {
@@ -1083,6 +1100,13 @@ impl<'p> Compiler<'p> {
             readers.push(r);
         }
         Ok(s(move |f| {
+            if f.calls.len() >= MAX_RECORDED_CALLS {
+                f.fail(ExecError::TooManyCalls {
+                    limit: MAX_RECORDED_CALLS,
+                    span,
+                });
+                return Flow::Return;
+            }
             let args = readers.iter().map(|r| r(f)).collect();
             f.calls.push(RecordedCall {
                 function: index,
@@ -1091,6 +1115,48 @@ impl<'p> Compiler<'p> {
             Flow::Normal
         }))
     }
+}
+
+/// A `for` loop over a constant range; with `CHARGE`, each trip charges
+/// one against the frame's budget first (the second wall).
+fn for_loop<const CHARGE: bool>(
+    (start, end, inclusive): (i64, i64, bool),
+    v: usize,
+    body: S,
+    span: Span,
+) -> S {
+    s(move |f| {
+        // `RangeInclusive` is slower to step than `Range`; counting to an
+        // inclusive `last` handles both (`i64::MAX..=i64::MAX` runs once).
+        let last = if inclusive {
+            Some(end)
+        } else {
+            end.checked_sub(1)
+        };
+        let Some(last) = last else {
+            return Flow::Normal;
+        };
+        if start > last {
+            return Flow::Normal;
+        }
+        let mut i = start;
+        loop {
+            if CHARGE && !f.charge(span) {
+                return Flow::Return;
+            }
+            f.i[v] = i;
+            match body(f) {
+                Flow::Break => break,
+                Flow::Return => return Flow::Return,
+                Flow::Normal | Flow::Continue => {}
+            }
+            if i == last {
+                break;
+            }
+            i += 1;
+        }
+        Flow::Normal
+    })
 }
 
 fn target_ty(place: &Place, local_ty: Ty) -> Ty {
