@@ -13,6 +13,8 @@ use serde::Serialize;
 
 use super::source::{SourceText, Span};
 
+mod elide;
+
 /// How serious a diagnostic is. Only errors make a program invalid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -138,16 +140,23 @@ codes! {
     AssignToConstant = "E0223", "assignment to a constant";
     /// Top-level code where only functions may stand.
     TopLevelCode = "E0224", "code outside functions";
+    /// `return`, `break` or `continue` leaving an `if` or block whose value
+    /// is used.
+    FlowInValue = "E0225", "control flow leaving a value";
     /// A reward program that never calls `execute_plan`.
     NoExecutePlan = "E0230", "reward program never plans";
     /// `execute_plan` with a duration that is not positive.
     BadPlanDuration = "E0231", "non-positive plan duration";
     /// Arguments that must not both be set (or unset).
     ArgumentConstraint = "E0232", "argument constraint";
+    /// More plans, or more planned time, than the schema allows.
+    PlanLimit = "E0233", "too many plans or too long a plan";
     /// The static operation bound exceeds the budget.
     OperationBound = "E0240", "operation bound exceeds the budget";
     /// A vector larger than lingo allows.
     VectorTooLarge = "E0241", "vector too large";
+    /// A helper called with more distinct argument types than lingo types.
+    TooManyInstances = "E0242", "helper typed too many ways";
     /// A helper function no one calls.
     UnusedFunction = "W0300", "unused function";
     /// An argument is set to a value outside its documented range.
@@ -354,10 +363,27 @@ pub fn render_human(
 ) -> std::io::Result<()> {
     let file = SimpleFile::new(file_name, text);
     let config = term::Config::default();
+    let shown = &diagnostics[..diagnostics.len().min(MAX_RENDERED)];
     let emit_all = |target: &mut dyn WriteColor| -> std::io::Result<()> {
-        for diagnostic in diagnostics {
-            term::emit(target, &config, &file, &to_codespan(diagnostic, text))
-                .map_err(std::io::Error::other)?;
+        for diagnostic in shown {
+            let result = match elide::Elided::new(file_name, text, diagnostic) {
+                Some((elided, d)) => {
+                    term::emit(target, &config, &elided, &to_codespan(&d, elided.text()))
+                }
+                None => term::emit(target, &config, &file, &to_codespan(diagnostic, text)),
+            };
+            result.map_err(std::io::Error::other)?;
+        }
+        if diagnostics.len() > shown.len() {
+            let rest = diagnostics.len() - shown.len();
+            let errors = diagnostics[shown.len()..]
+                .iter()
+                .filter(|d| d.is_error())
+                .count();
+            writeln!(
+                target,
+                "note: {rest} more diagnostic(s) not shown ({errors} error(s)); `--format json` lists them all"
+            )?;
         }
         Ok(())
     };
@@ -372,6 +398,10 @@ pub fn render_human(
     };
     out.write_all(&bytes)
 }
+
+/// Most diagnostics [`render_human`] prints: a person reads the first few,
+/// and a one-line file of thousands of bad calls once printed 481 MB.
+pub const MAX_RENDERED: usize = 50;
 
 fn to_codespan(d: &Diagnostic, text: &str) -> cs::Diagnostic<()> {
     let len = text.len();

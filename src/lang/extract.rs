@@ -108,8 +108,12 @@ pub fn blocks(answer: &str) -> Vec<Block> {
 
 fn relevant(code: &str, want: Want<'_>) -> bool {
     match want {
-        Want::Controller(entry) => code.contains(&format!("fn {entry}")),
-        Want::Reward(api) => api.iter().any(|f| code.contains(&format!("{f}("))),
+        Want::Controller(entry) => code
+            .match_indices("fn ")
+            .any(|(i, _)| code[i + 3..].starts_with(entry)),
+        Want::Reward(api) => code
+            .match_indices('(')
+            .any(|(i, _)| api.iter().any(|f| code[..i].ends_with(f))),
     }
 }
 
@@ -144,23 +148,26 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
         .map(|b| answer[b.content.range()].trim())
         .collect();
     let text = |i: usize| texts[i];
+    // Each block is scanned once: answers with a thousand blocks were
+    // quadratic when this was asked per tag and per pair.
+    let is_relevant: Vec<bool> = texts.iter().map(|t| relevant(t, want)).collect();
     let mut candidates: Vec<usize> = Vec::new();
     for tag in PROGRAM_TAGS {
         candidates = (0..all.len())
             .filter(|&i| all[i].tag == tag && !text(i).is_empty())
             .collect();
-        if candidates.iter().any(|&i| relevant(text(i), want)) {
+        if candidates.iter().any(|&i| is_relevant[i]) {
             break;
         }
     }
-    if !candidates.iter().any(|&i| relevant(text(i), want)) {
+    if !candidates.iter().any(|&i| is_relevant[i]) {
         // No block contains the program's shape: take any code block and let
         // the checker say what is missing.
         candidates = (0..all.len())
             .filter(|&i| PROGRAM_TAGS.contains(&all[i].tag.as_str()) && !text(i).is_empty())
             .collect();
     } else {
-        candidates.retain(|&i| relevant(text(i), want));
+        candidates.retain(|&i| is_relevant[i]);
     }
     let Some(&first) = candidates.first() else {
         return Err(Box::new(no_code(
@@ -170,10 +177,7 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
     };
     let chosen = if candidates.len() == 1 {
         first
-    } else if let Some(&sup) = candidates
-        .iter()
-        .find(|&&i| candidates.iter().all(|&j| text(i).contains(text(j))))
-    {
+    } else if let Some(sup) = superset(&candidates, text) {
         sup
     } else {
         let lines: Vec<String> = candidates
@@ -222,6 +226,18 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
         note,
         warnings,
     })
+}
+
+/// The candidate whose text contains every other's, the first of them if
+/// several are equal. Only a longest text can contain all the others, so
+/// one candidate is tested: linear in the candidates, not quadratic.
+fn superset<'t>(candidates: &[usize], text: impl Fn(usize) -> &'t str) -> Option<usize> {
+    let longest = candidates.iter().map(|&i| text(i).len()).max()?;
+    let sup = *candidates.iter().find(|&&i| text(i).len() == longest)?;
+    candidates
+        .iter()
+        .all(|&j| text(sup).contains(text(j)))
+        .then_some(sup)
 }
 
 /// The opening fence's line (without its newline), given where the

@@ -12,6 +12,7 @@
 //! This layer knows nothing of robots or simulators: it sees only a
 //! [`schema::Schema`].
 
+pub(crate) mod bound;
 pub mod builtins;
 mod check;
 pub mod compile;
@@ -33,6 +34,9 @@ use source::{SourceText, Span};
 
 /// Largest program accepted, in bytes. A controller is a few kilobytes.
 pub const MAX_SOURCE_BYTES: usize = 256 * 1024;
+
+/// Most `let`/`const` declarations in one program.
+pub const MAX_DECLARATIONS: usize = 512;
 
 /// Deepest expression nesting the parser accepts (Rhai's release default
 /// is 64 outside functions, 32 inside; long `else if` chains need more
@@ -111,6 +115,28 @@ pub fn check_source(text: &str, schema: &Schema) -> CheckResult {
             .with_help("a controller or reward program is a few kilobytes"),
         );
     }
+    // Rhai's parser looks each name up by walking every variable declared
+    // before it: quadratic, 0.75 s for 9,000 `let`s. Real programs declare
+    // a few dozen.
+    if let Some(t) = lexer::lex(text)
+        .into_iter()
+        .filter(|t| {
+            t.kind == lexer::TokKind::Ident && matches!(&text[t.span.range()], "let" | "const")
+        })
+        .nth(MAX_DECLARATIONS)
+    {
+        return fail(
+            Diagnostic::error(
+                Code::SourceLimit,
+                t.span,
+                format!("the program declares more than {MAX_DECLARATIONS} variables"),
+            )
+            .with_label("one too many")
+            .with_help(
+                "a controller or reward program needs a few dozen; reuse variables or use vectors",
+            ),
+        );
+    }
     let lints = habits::lint(text);
     let src = SourceText::new(text);
     let engine = parser_engine();
@@ -127,13 +153,48 @@ pub fn check_source(text: &str, schema: &Schema) -> CheckResult {
         }
     };
     let (program, mut diagnostics) = check::check(&src, &ast, schema);
-    diagnostics.retain(|d| !lints.iter().any(|l| l.span.overlaps(d.span)));
+    let linted = Covered::new(lints.iter().map(|l| l.span));
+    diagnostics.retain(|d| !linted.overlaps(d.span));
     diagnostics.extend(lints);
     diagnostics.sort_by_key(|d| (d.span.start, d.code));
     let program = program.filter(|_| !diagnostics.iter().any(Diagnostic::is_error));
     CheckResult {
         program,
         diagnostics,
+    }
+}
+
+/// Spans sorted by start with the running maximum of their ends, for
+/// overlap queries that look only at spans that can overlap: a file of
+/// thousands of lints and thousands of diagnostics was quadratic.
+struct Covered {
+    spans: Vec<Span>,
+    max_end: Vec<usize>,
+}
+
+impl Covered {
+    fn new(spans: impl Iterator<Item = Span>) -> Self {
+        let mut spans: Vec<Span> = spans.collect();
+        spans.sort_by_key(|s| (s.start, s.end));
+        let max_end = spans
+            .iter()
+            .scan(0, |m, s| {
+                *m = s.end.max(*m);
+                Some(*m)
+            })
+            .collect();
+        Covered { spans, max_end }
+    }
+
+    /// Whether `span` overlaps any of the spans (`Span::overlaps`).
+    fn overlaps(&self, span: Span) -> bool {
+        // A span starting after `span.end` cannot overlap; walking back,
+        // once every earlier span ends before `span.start`, none can.
+        let i = self.spans.partition_point(|s| s.start <= span.end);
+        (0..i)
+            .rev()
+            .take_while(|&j| self.max_end[j] >= span.start)
+            .any(|j| self.spans[j].overlaps(span))
     }
 }
 

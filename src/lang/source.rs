@@ -53,6 +53,9 @@ impl Span {
 pub struct SourceText {
     text: String,
     line_starts: Vec<usize>,
+    /// Whether each line is ASCII, where a column is a byte count: the
+    /// char walk made every position on a 40 KB line cost 40 KB.
+    ascii_lines: Vec<bool>,
 }
 
 impl SourceText {
@@ -61,7 +64,16 @@ impl SourceText {
         let text = text.into();
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        Self { text, line_starts }
+        let ascii_lines = text.split('\n').map(str::is_ascii).collect();
+        Self {
+            text,
+            line_starts,
+            ascii_lines,
+        }
+    }
+
+    fn is_ascii_line(&self, line: usize) -> bool {
+        self.ascii_lines.get(line).copied().unwrap_or(false)
     }
 
     /// The text.
@@ -77,9 +89,13 @@ impl SourceText {
             Err(i) => i - 1,
         };
         let start = self.line_starts[line];
-        let col = self.text[start..floor_char_boundary(&self.text, offset)]
-            .chars()
-            .count();
+        let col = if self.is_ascii_line(line) {
+            offset - start
+        } else {
+            self.text[start..floor_char_boundary(&self.text, offset)]
+                .chars()
+                .count()
+        };
         (line + 1, col + 1)
     }
 
@@ -92,6 +108,9 @@ impl SourceText {
             .line_starts
             .get(line)
             .map_or(self.text.len(), |&next| next - 1);
+        if self.is_ascii_line(line.saturating_sub(1)) {
+            return (start + col.saturating_sub(1)).min(end);
+        }
         self.text[start..end]
             .char_indices()
             .nth(col.saturating_sub(1))
