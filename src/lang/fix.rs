@@ -60,17 +60,35 @@ pub fn apply(text: &str, diagnostics: &[Diagnostic]) -> (String, usize) {
 /// assert!(n >= 3);
 /// assert!(lingo::lang::check_source(&fixed, &schema).is_ok(), "{fixed}");
 /// ```
+///
+/// A round is kept only if the program checks no worse after it (see
+/// [`badness`]): a fix that lands in the wrong place is dropped, never
+/// written.
 pub fn fix_all(text: &str, schema: &Schema, rounds: usize) -> (String, usize) {
     let mut current = text.to_string();
+    let mut result = super::check_source(&current, schema);
     let mut total = 0;
     for _ in 0..rounds {
-        let result = super::check_source(&current, schema);
         let (next, n) = apply(&current, &result.diagnostics);
         if n == 0 {
             break;
         }
+        let next_result = super::check_source(&next, schema);
+        if badness(&next, &next_result) > badness(&current, &result) {
+            break;
+        }
         total += n;
         current = next;
+        result = next_result;
     }
     (current, total)
+}
+
+/// How far a program is from checking: a program that does not parse is
+/// worse than any that does (a syntax error hides every other error);
+/// then the number of errors.
+pub fn badness(text: &str, result: &super::CheckResult) -> (bool, usize) {
+    let errors = result.diagnostics.iter().filter(|d| d.is_error()).count();
+    let unparsed = errors > 0 && super::parser_engine().compile(text).is_err();
+    (unparsed, errors)
 }

@@ -217,6 +217,11 @@ pub struct Schema {
     pub entities: Vec<EntitySet>,
     /// Budget for the static operation bound of one call.
     pub max_operations: u64,
+    /// Most plans one reward program may ask for (each plan is a reward
+    /// the planner optimises in turn).
+    pub max_plans: u32,
+    /// Most seconds all of a reward program's plans may last together.
+    pub max_plan_seconds: f64,
     host: BTreeMap<String, HostFn>,
 }
 
@@ -236,6 +241,25 @@ impl fmt::Debug for Schema {
     }
 }
 
+/// The largest budget a schema may set: about a second of compiled code
+/// per call on this class of machine. A budget is a promise that a call
+/// ends; `u64::MAX` would promise nothing.
+pub const MAX_OPERATIONS_LIMIT: u64 = 1_000_000_000;
+
+/// Most parameters a schema function may declare: host calls pass their
+/// arguments in a fixed buffer of this size, with no allocation per call.
+pub const MAX_PARAMS: usize = 16;
+
+/// Default for [`Schema::max_plans`]: Language to Rewards' multi-step
+/// programs plan two to five times; 64 leaves room for any real program
+/// and keeps a loop of plans from cloning the reward thousands of times.
+pub const DEFAULT_MAX_PLANS: u32 = 64;
+
+/// Default for [`Schema::max_plan_seconds`]: the longest bundled task
+/// plans 10 s; ten minutes of simulated time is far past any task, and at
+/// MPC's speed on two cores already hours of wall time.
+pub const DEFAULT_MAX_PLAN_SECONDS: f64 = 600.0;
+
 /// Default budget: far above any real controller, far below a hang.
 pub const DEFAULT_MAX_OPERATIONS: u64 = 1_000_000;
 
@@ -250,6 +274,8 @@ impl Schema {
             functions: Vec::new(),
             entities: Vec::new(),
             max_operations: DEFAULT_MAX_OPERATIONS,
+            max_plans: DEFAULT_MAX_PLANS,
+            max_plan_seconds: DEFAULT_MAX_PLAN_SECONDS,
             host: BTreeMap::new(),
         }
     }

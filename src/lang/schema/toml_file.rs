@@ -53,6 +53,32 @@ pub enum SchemaError {
         /// Kind as written.
         kind: String,
     },
+    /// A default on a parameter that is not a number.
+    #[error("parameter `{param}` of `{function}` is `{ty}`; only `float` and `int` parameters take a default (an `int` one a whole number)")]
+    BadDefault {
+        /// Function.
+        function: String,
+        /// Parameter.
+        param: String,
+        /// Its type.
+        ty: String,
+    },
+    /// A function with more parameters than a host call passes.
+    #[error("`{function}` has {count} parameters; at most {max} are allowed")]
+    TooManyParams {
+        /// Function.
+        function: String,
+        /// Parameters declared.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A plan-time limit that is not a positive number of seconds.
+    #[error("max_plan_seconds = {0} must be a positive, finite number of seconds")]
+    BadPlanLimit(f64),
+    /// An operation budget above the hard limit.
+    #[error("max_operations = {0} is above the limit of {max}", max = super::MAX_OPERATIONS_LIMIT)]
+    BudgetTooLarge(u64),
     /// A controller schema without an output type.
     #[error("a controller schema needs `output`")]
     MissingOutput,
@@ -87,6 +113,10 @@ struct SchemaFile {
     output_doc: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     max_operations: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    max_plans: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    max_plan_seconds: Option<f64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     inputs: Vec<InputFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -212,6 +242,12 @@ impl Schema {
         if let Some(max) = file.max_operations {
             schema.max_operations = max;
         }
+        if let Some(max) = file.max_plans {
+            schema.max_plans = max;
+        }
+        if let Some(max) = file.max_plan_seconds {
+            schema.max_plan_seconds = max;
+        }
         for input in file.inputs {
             let t = ty(&input.name, &input.ty)?;
             schema.inputs.push(Input {
@@ -272,9 +308,36 @@ impl Schema {
                 return Err(SchemaError::Duplicate(name.clone()));
             }
         }
+        if self.max_operations > super::MAX_OPERATIONS_LIMIT {
+            return Err(SchemaError::BudgetTooLarge(self.max_operations));
+        }
+        if !(self.max_plan_seconds.is_finite() && self.max_plan_seconds > 0.0) {
+            return Err(SchemaError::BadPlanLimit(self.max_plan_seconds));
+        }
         for f in &self.functions {
+            if f.params.len() > super::MAX_PARAMS {
+                return Err(SchemaError::TooManyParams {
+                    function: f.name.clone(),
+                    count: f.params.len(),
+                    max: super::MAX_PARAMS,
+                });
+            }
             let mut had_default = false;
             for p in &f.params {
+                let number = match p.ty {
+                    ValueType::Float => p.default.is_none_or(f64::is_finite),
+                    ValueType::Int => p
+                        .default
+                        .is_none_or(|d| d.fract() == 0.0 && d.abs() < 9.0e15),
+                    _ => p.default.is_none(),
+                };
+                if !number {
+                    return Err(SchemaError::BadDefault {
+                        function: f.name.clone(),
+                        param: p.name.clone(),
+                        ty: p.ty.to_string(),
+                    });
+                }
                 if had_default && p.default.is_none() {
                     return Err(SchemaError::DefaultOrder {
                         function: f.name.clone(),
@@ -310,6 +373,9 @@ impl Schema {
             output,
             output_doc,
             max_operations: Some(self.max_operations),
+            max_plans: (self.max_plans != super::DEFAULT_MAX_PLANS).then_some(self.max_plans),
+            max_plan_seconds: (self.max_plan_seconds != super::DEFAULT_MAX_PLAN_SECONDS)
+                .then_some(self.max_plan_seconds),
             inputs: self
                 .inputs
                 .iter()
