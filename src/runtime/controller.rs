@@ -110,6 +110,12 @@ impl Controller {
         &self.program
     }
 
+    /// Operations the last call charged: never more than
+    /// `program().op_bound` (the run stops with an error first).
+    pub fn operations(&self) -> u64 {
+        self.frame.operations()
+    }
+
     /// Run one step: read `inputs`, write the action into `out`.
     #[inline]
     pub fn act(&mut self, inputs: &Inputs, out: &mut [f64]) -> Result<(), RuntimeError> {

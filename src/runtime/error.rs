@@ -54,4 +54,8 @@ pub enum RuntimeError {
     /// A plan with a duration that is not positive and finite.
     #[error("execute_plan was given {0} s; a plan needs a positive, finite duration")]
     BadDuration(f64),
+    /// A reward program asked for more plans, more planned time or more
+    /// terms than its schema allows.
+    #[error("the reward program is over its schema's limits: {0}")]
+    PlanLimit(String),
 }

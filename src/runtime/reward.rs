@@ -1,9 +1,12 @@
 //! Compiled reward programs and the reward specification they yield.
 
+use std::sync::Arc;
+
 use serde::Serialize;
 
 use super::{extract_program, RuntimeError};
 use crate::lang::compile::{self, ArgValue, Compiled};
+use crate::lang::ir::Program;
 use crate::lang::schema::{FunctionKind, Schema};
 
 /// A reward program, compiled. Running it yields a [`RewardSpec`].
@@ -70,12 +73,18 @@ impl TermCall {
     }
 }
 
+/// Most setter calls in force in one plan. A real program sets a dozen
+/// terms; the cap bounds the memory of a program that sets terms in a loop
+/// (at most [`Schema::max_plans`] × this many calls are held).
+pub const MAX_TERMS_PER_PLAN: usize = 1024;
+
 /// One `execute_plan`: the setter calls in force (since the last
 /// `reset_reward`), applied on top of the defaults, and the duration.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Plan {
-    /// Setter calls in order.
-    pub terms: Vec<TermCall>,
+    /// Setter calls in order. Shared with the previous plan when no setter
+    /// or reset ran between the two.
+    pub terms: Arc<[TermCall]>,
     /// Seconds to plan for.
     pub duration: f64,
 }
@@ -101,6 +110,18 @@ impl RewardProgram {
         let program = checked
             .program
             .ok_or(RuntimeError::Check(checked.diagnostics))?;
+        Self::from_program(program, schema)
+    }
+
+    /// Compile an already checked program.
+    pub fn from_program(program: Program, schema: &Schema) -> Result<RewardProgram, RuntimeError> {
+        if schema.is_controller() {
+            return Err(RuntimeError::WrongKind {
+                schema: schema.name.clone(),
+                actual: "controller",
+                wanted: "reward",
+            });
+        }
         let code = compile::compile(&program, schema)?;
         Ok(RewardProgram {
             code,
@@ -116,12 +137,20 @@ impl RewardProgram {
 
     /// Run the program and collect its plans.
     pub fn run(&self) -> Result<RewardSpec, RuntimeError> {
+        self.run_counted().map(|(spec, _)| spec)
+    }
+
+    /// Run the program; its plans and the operations the run charged
+    /// (never more than the program's static bound).
+    pub fn run_counted(&self) -> Result<(RewardSpec, u64), RuntimeError> {
         let mut frame = self.code.new_frame();
         self.code.run(&mut frame)?;
-        spec_from_calls(
+        let ops = frame.operations();
+        let spec = spec_from_calls(
             &self.schema,
             frame.calls.into_iter().map(|c| (c.function, c.args)),
-        )
+        )?;
+        Ok((spec, ops))
     }
 }
 
@@ -133,19 +162,33 @@ pub(crate) fn spec_from_calls(
 ) -> Result<RewardSpec, RuntimeError> {
     let mut spec = RewardSpec::default();
     let mut current: Vec<TermCall> = Vec::new();
+    // The terms of the last plan, while no setter or reset has run since.
+    let mut unchanged: Option<Arc<[TermCall]>> = None;
+    let mut total = 0.0;
     for (index, args) in calls {
         let decl = &schema.functions[index];
         match decl.kind {
-            FunctionKind::Reset => current.clear(),
-            FunctionKind::Setter => current.push(TermCall {
-                function: decl.name.clone(),
-                args: decl
-                    .params
-                    .iter()
-                    .map(|p| p.name.clone())
-                    .zip(args)
-                    .collect(),
-            }),
+            FunctionKind::Reset => {
+                current.clear();
+                unchanged = None;
+            }
+            FunctionKind::Setter => {
+                if current.len() == MAX_TERMS_PER_PLAN {
+                    return Err(RuntimeError::PlanLimit(format!(
+                        "more than {MAX_TERMS_PER_PLAN} setter calls in force in one plan"
+                    )));
+                }
+                current.push(TermCall {
+                    function: decl.name.clone(),
+                    args: decl
+                        .params
+                        .iter()
+                        .map(|p| p.name.clone())
+                        .zip(args)
+                        .collect(),
+                });
+                unchanged = None;
+            }
             FunctionKind::Plan => {
                 let duration = match args.first() {
                     Some(ArgValue::Float(d)) => *d,
@@ -155,10 +198,23 @@ pub(crate) fn spec_from_calls(
                 if !(duration.is_finite() && duration > 0.0) {
                     return Err(RuntimeError::BadDuration(duration));
                 }
-                spec.plans.push(Plan {
-                    terms: current.clone(),
-                    duration,
-                });
+                total += duration;
+                if spec.plans.len() as u64 >= u64::from(schema.max_plans) {
+                    return Err(RuntimeError::PlanLimit(format!(
+                        "more than {} plans ({} allows {})",
+                        schema.max_plans, schema.name, schema.max_plans
+                    )));
+                }
+                if total > schema.max_plan_seconds {
+                    return Err(RuntimeError::PlanLimit(format!(
+                        "the plans last {total} s together; {} allows {} s",
+                        schema.name, schema.max_plan_seconds
+                    )));
+                }
+                let terms = unchanged
+                    .get_or_insert_with(|| Arc::from(current.as_slice()))
+                    .clone();
+                spec.plans.push(Plan { terms, duration });
             }
             FunctionKind::Host => {}
         }

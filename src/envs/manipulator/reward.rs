@@ -62,7 +62,7 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
     // The object the hand is working on: the other end of the last
     // distance term that involves the palm.
     let mut target: Option<usize> = None;
-    for call in &plan.terms {
+    for call in plan.terms.iter() {
         let f = call.function.as_str();
         match f {
             "set_l2_distance_reward" => {

@@ -319,7 +319,7 @@ fn residual(ids: Ids, q: Quantity) -> Residual {
 pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
     let ids = Ids::of(model)?;
     let mut terms = Terms::defaults();
-    for call in &plan.terms {
+    for call in plan.terms.iter() {
         apply(&mut terms, call)?;
     }
     Ok(Reward::new(
