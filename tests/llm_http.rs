@@ -483,3 +483,80 @@ fn lingo_generate_talks_to_a_configured_endpoint() {
     assert!(!stderr.contains("SECRET"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A server that answers 200 and then streams `total` bytes (no length
+/// given, so the client reads until the server stops), or claims `claim`
+/// bytes in Content-Length.
+fn serve_flood(total: usize, claim: Option<u64>) -> String {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let url = format!("http://{}/v1", listener.local_addr().unwrap());
+    thread::spawn(move || {
+        // One connection at most: the client does not retry a fatal error.
+        if let Some(Ok(mut stream)) = listener.incoming().next() {
+            let mut reader = BufReader::new(stream.try_clone().unwrap());
+            let mut line = String::new();
+            let mut len = 0usize;
+            loop {
+                line.clear();
+                if reader.read_line(&mut line).unwrap_or(0) == 0 || line.trim_end().is_empty() {
+                    break;
+                }
+                if let Some(v) = line.to_ascii_lowercase().strip_prefix("content-length:") {
+                    len = v.trim().parse().unwrap_or(0);
+                }
+            }
+            let mut body = vec![0; len];
+            let _ = reader.read_exact(&mut body);
+            let head = match claim {
+                Some(n) => format!("HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: {n}\r\n\r\n"),
+                None => "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nConnection: close\r\n\r\n".to_string(),
+            };
+            let _ = stream.write_all(head.as_bytes());
+            let chunk = vec![b' '; 64 << 10];
+            let mut sent = 0;
+            // Bounded: stops when the client hangs up or after `total`.
+            while sent < total && stream.write_all(&chunk).is_ok() {
+                sent += chunk.len();
+            }
+        }
+    });
+    url
+}
+
+#[test]
+fn an_endless_body_is_cut_off_at_the_limit() {
+    let url = serve_flood(256 << 20, None);
+    let mut c = EndpointConfig::new(&url, "m");
+    c.timeout = Duration::from_secs(20);
+    c.max_retries = 0;
+    let err = HttpProvider::new(c)
+        .unwrap()
+        .complete(&request("hi"))
+        .unwrap_err();
+    assert!(matches!(err, LlmError::ResponseTooLarge { .. }), "{err}");
+    assert!(err.to_string().contains("more than"), "{err}");
+}
+
+#[test]
+fn a_huge_declared_length_is_refused_before_reading() {
+    let url = serve_flood(1 << 20, Some(5 << 30));
+    let mut c = EndpointConfig::new(&url, "m");
+    c.max_retries = 0;
+    let err = HttpProvider::new(c)
+        .unwrap()
+        .complete(&request("hi"))
+        .unwrap_err();
+    assert!(matches!(err, LlmError::ResponseTooLarge { .. }), "{err}");
+}
+
+#[test]
+fn a_key_in_the_url_never_reaches_messages_or_transcripts() {
+    let mut c = EndpointConfig::new("http://me:sk-in-url-SECRET@127.0.0.1:9/v1", "m");
+    c.max_retries = 0;
+    let p = HttpProvider::new(c).unwrap();
+    assert!(!p.describe().contains("SECRET"), "{}", p.describe());
+    let t = Transcript::new("controller", serde_json::json!({}), p.describe());
+    assert!(!serde_json::to_string(&t).unwrap().contains("SECRET"));
+    let err = p.complete(&request("hi")).unwrap_err();
+    assert!(!err.to_string().contains("SECRET"), "{err}");
+}

@@ -28,6 +28,14 @@ pub enum LlmError {
         /// The timeout that expired.
         after: Duration,
     },
+    /// The response body was larger than lingo reads.
+    #[error("{url} sent a response of more than {limit} bytes; no chat answer is that large (a broken proxy?)")]
+    ResponseTooLarge {
+        /// Endpoint URL.
+        url: String,
+        /// The limit ([`crate::llm::MAX_RESPONSE_BYTES`]).
+        limit: usize,
+    },
     /// The server refused the credentials (401/403).
     #[error("authentication failed ({status}): {message} (check OPENAI_API_KEY or `api_key_env` in the config)")]
     Auth {

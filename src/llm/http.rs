@@ -96,7 +96,7 @@ impl HttpProvider {
             .and_then(|v| v.to_str().ok())
             .and_then(|v| v.trim().parse::<f64>().ok())
             .and_then(|s| Duration::try_from_secs_f64(s).ok());
-        let text = resp.text().map_err(|e| Attempt::Fatal(self.transport(e)))?;
+        let text = self.read_body(resp).map_err(Attempt::Fatal)?;
         match status {
             200..=299 => parse_response(&text).map_err(Attempt::Fatal),
             401 | 403 => Err(Attempt::Fatal(LlmError::Auth {
@@ -109,17 +109,50 @@ impl HttpProvider {
                 retry_after,
             }),
             _ => Err(Attempt::Fatal(LlmError::Rejected {
-                url,
+                url: strip_userinfo(&url),
                 status,
                 message: error_message(&text),
             })),
         }
     }
 
+    /// The body, at most [`MAX_RESPONSE_BYTES`]: a broken or hostile
+    /// server streaming gigabytes once made lingo hold 5 GB before failing.
+    fn read_body(&self, resp: reqwest::blocking::Response) -> Result<String, LlmError> {
+        use std::io::Read;
+        let too_large = || LlmError::ResponseTooLarge {
+            url: self.public_url(),
+            limit: MAX_RESPONSE_BYTES,
+        };
+        if resp
+            .content_length()
+            .is_some_and(|n| n > MAX_RESPONSE_BYTES as u64)
+        {
+            return Err(too_large());
+        }
+        let mut bytes = Vec::new();
+        resp.take(MAX_RESPONSE_BYTES as u64 + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| LlmError::Network {
+                url: self.public_url(),
+                detail: format!("reading the response: {e}"),
+            })?;
+        if bytes.len() > MAX_RESPONSE_BYTES {
+            return Err(too_large());
+        }
+        Ok(String::from_utf8_lossy(&bytes).into_owned())
+    }
+
+    /// The endpoint URL without any `user:password@`, for messages and
+    /// transcripts.
+    fn public_url(&self) -> String {
+        strip_userinfo(&self.url())
+    }
+
     fn transport(&self, e: reqwest::Error) -> LlmError {
         if e.is_timeout() {
             LlmError::Timeout {
-                url: self.url(),
+                url: self.public_url(),
                 after: self.config.timeout,
             }
         } else {
@@ -132,7 +165,7 @@ impl HttpProvider {
                 source = s.source();
             }
             LlmError::Network {
-                url: self.url(),
+                url: self.public_url(),
                 detail,
             }
         }
@@ -165,7 +198,7 @@ impl Provider for HttpProvider {
                 }) => {
                     if attempts > self.config.max_retries {
                         return Err(LlmError::RetriesExhausted {
-                            url: self.url(),
+                            url: self.public_url(),
                             status,
                             attempts,
                             message,
@@ -180,12 +213,41 @@ impl Provider for HttpProvider {
     }
 
     fn describe(&self) -> String {
-        format!("{} (model {})", self.config.base_url, self.config.model)
+        format!(
+            "{} (model {})",
+            strip_userinfo(&self.config.base_url),
+            self.config.model
+        )
     }
 }
 
 /// The message of an OpenAI-style `{"error": {"message": ...}}` body, or
 /// the body's start.
+/// Largest response body read: a chat completion is kilobytes; a few
+/// megabytes is far above any real answer.
+pub const MAX_RESPONSE_BYTES: usize = 8 << 20;
+
+/// `scheme://user:password@host/...` without `user:password@`: a key
+/// written into the URL must not reach a transcript or a message.
+///
+/// ```
+/// use lingo::llm::strip_userinfo;
+/// assert_eq!(strip_userinfo("https://me:sk-123@api.example/v1"), "https://api.example/v1");
+/// assert_eq!(strip_userinfo("http://127.0.0.1:8080/v1"), "http://127.0.0.1:8080/v1");
+/// assert_eq!(strip_userinfo("http://h/v1?q=a@b"), "http://h/v1?q=a@b");
+/// ```
+pub fn strip_userinfo(url: &str) -> String {
+    let Some(scheme_end) = url.find("://").map(|i| i + 3) else {
+        return url.to_string();
+    };
+    let rest = &url[scheme_end..];
+    let authority_end = rest.find(['/', '?', '#']).unwrap_or(rest.len());
+    match rest[..authority_end].rfind('@') {
+        Some(at) => format!("{}{}", &url[..scheme_end], &rest[at + 1..]),
+        None => url.to_string(),
+    }
+}
+
 fn error_message(body: &str) -> String {
     serde_json::from_str::<Value>(body)
         .ok()

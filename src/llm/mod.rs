@@ -54,7 +54,7 @@ pub use bundled::TRANSCRIPTS;
 pub use chat::{ChatRequest, ChatResponse, Constraint, Message, Params, Provider, Role, Usage};
 pub use config::{ApiKey, ConstraintStyle, EndpointConfig, FileConfig};
 pub use error::LlmError;
-pub use http::HttpProvider;
+pub use http::{strip_userinfo, HttpProvider, MAX_RESPONSE_BYTES};
 pub use pipeline::{
     chat_task, generate_controller, generate_reward, ChatSession, ControllerRequest, RewardRequest,
     Robot,
