@@ -230,3 +230,84 @@ fn mpc_writes_its_results_and_a_contact_sheet_or_says_why_not() {
     assert!(String::from_utf8_lossy(&gif.stderr).contains("give a .png"));
     assert!(!out.join("trajectory.csv").exists());
 }
+
+/// Hostile command lines end in a clear error at once: no endless read, no
+/// wrapped seed range, no simulated time that is not a positive number.
+#[test]
+fn hostile_command_lines_are_refused() {
+    let zero = lingo(&["check", "/dev/zero", "--schema", "panda-reach"]);
+    assert_ne!(zero.status.code(), Some(0));
+    assert!(
+        String::from_utf8_lossy(&zero.stderr).contains("larger than"),
+        "{}",
+        String::from_utf8_lossy(&zero.stderr)
+    );
+    let schema = lingo(&[
+        "check",
+        &corpus("valid/panda-reach/one_liner.md"),
+        "--schema",
+        "/dev/zero",
+    ]);
+    assert!(
+        String::from_utf8_lossy(&schema.stderr).contains("larger than"),
+        "{}",
+        String::from_utf8_lossy(&schema.stderr)
+    );
+
+    let seed = lingo(&[
+        "run",
+        &corpus("valid/panda-reach/one_liner.md"),
+        "--env",
+        "PandaReach",
+        "--seed",
+        "18446744073709551615",
+    ]);
+    assert_ne!(seed.status.code(), Some(0));
+    assert!(
+        String::from_utf8_lossy(&seed.stderr).contains("largest seed"),
+        "{}",
+        String::from_utf8_lossy(&seed.stderr)
+    );
+
+    for bad in ["inf", "1e308", "nan", "0", "-1"] {
+        let out = lingo(&[
+            "mpc",
+            "--robot",
+            "quadruped",
+            "--reward",
+            "examples/rewards/quadruped_sit_down.rhai",
+            &format!("--seconds={bad}"),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "--seconds {bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("seconds"),
+            "{bad}"
+        );
+    }
+}
+
+/// `fix --write` never saves a program that checks worse than it was.
+#[test]
+fn fix_write_never_makes_a_program_worse() {
+    let src = "fn  controller(gripper_position) {\nlet d = object_position - gripper_position;\n[abs(d.x), 0.0, 0.0, 0.0]\n}\n";
+    let path = scratch("two_spaces.rhai", src);
+    let out = lingo(&[
+        "fix",
+        path.to_str().unwrap(),
+        "--schema",
+        "panda-pick-and-place",
+        "--write",
+    ]);
+    let fixed = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}\n{fixed}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        fixed.contains("controller(gripper_position, object_position)"),
+        "{fixed}"
+    );
+    assert!(fixed.contains("[abs(d.x), 0.0, 0.0, 0.0]"), "{fixed}");
+}

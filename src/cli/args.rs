@@ -139,8 +139,9 @@ pub enum Command {
         /// Reward programs (or raw LLM answers), applied in order.
         #[arg(long, num_args = 1.., required_unless_present = "list_tasks")]
         reward: Vec<PathBuf>,
-        /// Simulated seconds (default: the plans' total duration).
-        #[arg(long)]
+        /// Simulated seconds, more than 0 and at most 3600 (default: the
+        /// plans' total duration).
+        #[arg(long, value_parser = parse_seconds)]
         seconds: Option<f64>,
         /// Seed of the start state and the planner's noise.
         #[arg(long, default_value_t = 0)]
@@ -395,6 +396,20 @@ pub struct TrainKnobs {
     /// Normalise network inputs with running statistics.
     #[arg(long)]
     pub normalize_obs: bool,
+}
+
+/// Most simulated time `lingo mpc --seconds` takes: an hour is far past
+/// any task and, at MPC's speed on two cores, a day of wall time.
+pub const MAX_SIM_SECONDS: f64 = 3600.0;
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 && x <= MAX_SIM_SECONDS => Ok(x),
+        Ok(x) => Err(format!(
+            "{x} s: give a number of seconds greater than 0 and at most {MAX_SIM_SECONDS}"
+        )),
+        Err(_) => Err(format!("`{s}` is not a number of seconds")),
+    }
 }
 
 fn parse_mixing(s: &str) -> Result<lingo::rl::config::Mixing, String> {

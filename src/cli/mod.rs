@@ -132,8 +132,7 @@ pub fn load_schema(name: &str) -> Result<Schema> {
     }
     let path = Path::new(name);
     if name.ends_with(".toml") || path.exists() {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("reading schema file {}", path.display()))?;
+        let text = utf8(path, read_limited(path, MAX_SCHEMA_BYTES, "a schema file")?)?;
         return Schema::from_toml(&text)
             .with_context(|| format!("loading schema {}", path.display()));
     }
@@ -143,9 +142,29 @@ pub fn load_schema(name: &str) -> Result<Schema> {
     )
 }
 
-/// Read a program or answer file; invalid UTF-8 is reported with its offset.
-pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+/// Largest schema file read: a bundled schema's TOML is a few kilobytes.
+const MAX_SCHEMA_BYTES: u64 = 1 << 20;
+
+/// Read at most `limit` bytes of `path`: one byte more says it is too
+/// large, before anything larger is held (`lingo check /dev/zero` once read
+/// until memory ran out).
+fn read_limited(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("reading {}", path.display()))?;
+    if bytes.len() as u64 > limit {
+        bail!(
+            "{} is larger than {limit} bytes, the limit for {what}",
+            path.display()
+        );
+    }
+    Ok(bytes)
+}
+
+fn utf8(path: &Path, bytes: Vec<u8>) -> Result<String> {
     String::from_utf8(bytes).map_err(|e| {
         anyhow::anyhow!(
             "{} is not UTF-8 text (invalid byte at offset {})",
@@ -155,13 +174,26 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
+/// Read a program or answer file, at most [`lingo::runtime::MAX_ANSWER_BYTES`];
+/// invalid UTF-8 is reported with its offset.
+pub fn read_text(path: &Path) -> Result<String> {
+    let limit = lingo::runtime::MAX_ANSWER_BYTES as u64;
+    utf8(path, read_limited(path, limit, "a program or an answer")?)
+}
+
+/// A program that checked, as typed IR: compiled without checking again.
+pub struct CheckedProgram {
+    /// The checked program.
+    pub program: lingo::lang::ir::Program,
+}
+
 /// Read a program or raw answer and check it against `schema`; the
 /// extracted program, or the diagnostics on stderr and an error.
-pub fn checked_program(path: &Path, schema: &Schema) -> Result<String> {
+pub fn checked_program(path: &Path, schema: &Schema) -> Result<CheckedProgram> {
     let text = read_text(path)?;
     let name = path.display().to_string();
     let checked = lingo::runtime::check_answer(&text, schema);
-    if !checked.result.is_ok() {
+    let Some(program) = checked.result.program.clone() else {
         lingo::lang::diagnostic::render_human(
             &mut std::io::stderr(),
             &name,
@@ -170,6 +202,6 @@ pub fn checked_program(path: &Path, schema: &Schema) -> Result<String> {
             false,
         )?;
         bail!("{name} does not check against {}", schema.name);
-    }
-    Ok(checked.program)
+    };
+    Ok(CheckedProgram { program })
 }

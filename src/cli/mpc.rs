@@ -65,8 +65,8 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     let mut plans: Vec<Plan> = Vec::new();
     for path in a.rewards {
         let name = path.display().to_string();
-        let program = super::checked_program(path, &schema)?;
-        let spec = RewardProgram::compile(&program, &schema)?.run()?;
+        let checked = super::checked_program(path, &schema)?;
+        let spec = RewardProgram::from_program(checked.program, &schema)?.run()?;
         if spec.plans.is_empty() {
             bail!("{name} never calls execute_plan, so there is nothing to run");
         }

@@ -26,10 +26,18 @@ pub fn run(
     let Some(task) = Task::parse(env) else {
         bail!("unknown env `{env}`; choose PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack");
     };
+    // Episode k uses seed + k: the whole range must fit in a u64.
+    if seed.checked_add(episodes).is_none() {
+        bail!(
+            "--seed {seed} with --episodes {episodes} runs past the largest seed ({}); use a seed of at most {}",
+            u64::MAX,
+            u64::MAX - episodes
+        );
+    }
     let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
     let name = controller.display().to_string();
-    let program = super::checked_program(controller, &schema)?;
-    let mut c = Controller::compile(&program, &schema)?;
+    let checked = super::checked_program(controller, &schema)?;
+    let mut c = Controller::from_program(checked.program, &schema)?;
     let reward = if dense {
         RewardType::Dense
     } else {

@@ -185,8 +185,8 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
 /// Check and compile a controller for `task`; diagnostics go to stderr.
 fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher> {
     let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
-    let program = super::checked_program(path, &schema)?;
-    let c = Controller::compile(&program, &schema)?;
+    let checked = super::checked_program(path, &schema)?;
+    let c = Controller::from_program(checked.program, &schema)?;
     Ok(ControllerTeacher::new(task, c))
 }
 
