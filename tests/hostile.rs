@@ -156,3 +156,320 @@ fn nan_outputs_are_errors_by_default_and_clamped_on_request() {
         "NaN input must not be clipped into a valid action"
     );
 }
+
+// ---------------------------------------------------------------------
+// The sandbox's promises, one regression test per class of break found
+// by review: each ends in a diagnostic within one second, with its code.
+
+/// The error codes of checking `src` (a raw answer or a program), within
+/// one second on its own thread.
+fn codes_within_a_second(
+    name: &str,
+    src: String,
+    schema: lingo::lang::schema::Schema,
+) -> Vec<lingo::lang::diagnostic::Code> {
+    let (tx, rx) = mpsc::channel();
+    std::thread::Builder::new()
+        .stack_size(8 << 20)
+        .spawn(move || {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                lingo::runtime::check_answer(&src, &schema)
+                    .result
+                    .error_codes()
+            }));
+            let _ = tx.send(r);
+        })
+        .unwrap();
+    match rx.recv_timeout(Duration::from_secs(1)) {
+        Ok(Ok(codes)) => codes,
+        Ok(Err(_)) => panic!("{name}: panicked"),
+        Err(_) => panic!("{name}: no answer within one second"),
+    }
+}
+
+fn hostile(file: &str) -> (String, lingo::lang::schema::Schema) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/corpus/hostile")
+        .join(file);
+    let schema = path
+        .parent()
+        .unwrap()
+        .file_name()
+        .unwrap()
+        .to_str()
+        .unwrap()
+        .to_string();
+    (
+        std::fs::read_to_string(&path).unwrap(),
+        lingo::envs::schema(&schema).unwrap(),
+    )
+}
+
+use lingo::lang::diagnostic::Code;
+
+#[test]
+fn operation_bounds_saturate_instead_of_wrapping() {
+    for file in [
+        "panda-pick-and-place/bound-wraps-in-value-block.rhai",
+        "panda-pick-and-place/bound-wraps-through-helper.rhai",
+        "panda-pick-and-place/bound-wraps-nested-loops.rhai",
+        "panda-pick-and-place/bound-wraps-in-builtin-argument.rhai",
+        "quadruped-reward/bound-wraps-in-reward.rhai",
+    ] {
+        let (src, schema) = hostile(file);
+        let codes = codes_within_a_second(file, src, schema);
+        assert!(codes.contains(&Code::OperationBound), "{file}: {codes:?}");
+    }
+}
+
+#[test]
+fn helper_instances_are_capped() {
+    // A chain of 16 helpers of 16 parameters, each calling the previous
+    // twice with one argument turned from int to float: 2^16 instances
+    // uncapped (3.8 s, 370 MB; at 20, 6.9 GB).
+    let mut src = String::new();
+    let params: Vec<String> = (0..16).map(|i| format!("p{i}")).collect();
+    src.push_str(&format!("fn h0({}) {{ p0 }}\n", params.join(", ")));
+    for k in 1..20 {
+        let mut a: Vec<String> = params.clone();
+        let mut b: Vec<String> = params.clone();
+        a[k % 16] = "1".into();
+        b[k % 16] = "1.0".into();
+        src.push_str(&format!(
+            "fn h{k}({}) {{ h{}({}) + h{}({}) }}\n",
+            params.join(", "),
+            k - 1,
+            a.join(", "),
+            k - 1,
+            b.join(", ")
+        ));
+    }
+    let args = vec!["0.0"; 16].join(", ");
+    src.push_str(&format!(
+        "fn controller(gripper_position) {{ let s = h19({args}); [s, 0.0, 0.0] }}\n"
+    ));
+    let codes = codes_within_a_second(
+        "helper chain",
+        src,
+        lingo::envs::schema("panda-reach").unwrap(),
+    );
+    assert!(codes.contains(&Code::TooManyInstances), "{codes:?}");
+}
+
+#[test]
+fn reward_helpers_calling_twice_check_in_linear_time() {
+    // 26 levels of helpers each calling the previous twice: the plan count
+    // was recomputed without memo (15 s).
+    let mut src = String::from("fn h0() { execute_plan(1); }\n");
+    for k in 1..26 {
+        src.push_str(&format!("fn h{k}() {{ h{}(); h{}(); }}\n", k - 1, k - 1));
+    }
+    src.push_str("reset_reward();\nh25();\n");
+    let codes = codes_within_a_second(
+        "plan chain",
+        src,
+        lingo::envs::schema("quadruped-reward").unwrap(),
+    );
+    assert!(!codes.is_empty(), "accepted");
+}
+
+#[test]
+fn thousands_of_unknown_names_check_quickly() {
+    // Hundreds of locals and thousands of unknown references (each once
+    // searched every visible name: minutes).
+    let mut src = String::from("fn controller(gripper_position) {\n");
+    for i in 0..400 {
+        src.push_str(&format!("let local_{i} = 1.0;\n"));
+    }
+    src.push_str("let r = 0.0;\n");
+    for i in 0..3000 {
+        src.push_str(&format!("r = unknown_{i} + other_{i};\n"));
+    }
+    src.push_str("gripper_position }\n");
+    let codes = codes_within_a_second(
+        "unknown names",
+        src,
+        lingo::envs::schema("panda-reach").unwrap(),
+    );
+    assert!(codes.contains(&Code::UnknownVariable));
+    // Thousands of locals are refused before Rhai's parser, whose lookups
+    // are quadratic.
+    let many: String = (0..3000).map(|i| format!("let l{i} = 1.0;\n")).collect();
+    let codes = codes_within_a_second(
+        "many locals",
+        format!("fn controller(gripper_position) {{\n{many}gripper_position }}\n"),
+        lingo::envs::schema("panda-reach").unwrap(),
+    );
+    assert_eq!(codes, [Code::SourceLimit]);
+}
+
+#[test]
+fn a_one_line_file_of_bad_arguments_renders_briefly() {
+    // 40 KB on one line, every call wrong: each snippet reprinted the line
+    // (481 MB of output in 26 s).
+    let line: String = (0..1500)
+        .map(|_| "set_l2_distance_reward(1, 2); ")
+        .collect();
+    let schema = lingo::envs::schema("manipulator-reward").unwrap();
+    let start = std::time::Instant::now();
+    let checked = lingo::runtime::check_answer(&line, &schema);
+    assert!(!checked.result.is_ok());
+    let mut out = Vec::new();
+    lingo::lang::diagnostic::render_human(
+        &mut out,
+        "x.rhai",
+        &line,
+        &checked.result.diagnostics,
+        false,
+    )
+    .unwrap();
+    assert!(out.len() < 200_000, "{} bytes", out.len());
+    assert!(
+        start.elapsed() < Duration::from_secs(1),
+        "{:?}",
+        start.elapsed()
+    );
+}
+
+#[test]
+fn answers_with_many_blocks_extract_in_linear_time() {
+    // 0.9 MB, 1,300 blocks, all relevant and different: quadratic (3.3 s).
+    let mut answer = String::new();
+    for i in 0..1300 {
+        answer.push_str(&format!("Try {i}:\n```rhai\nfn controller(gripper_position) {{ [{i}.0, 0.0, 0.0] }}\n// {}\n```\n", "x".repeat(600)));
+    }
+    assert!(answer.len() > 900_000);
+    let codes = codes_within_a_second(
+        "many blocks",
+        answer,
+        lingo::envs::schema("panda-reach").unwrap(),
+    );
+    assert_eq!(codes, [Code::ConflictingPrograms]);
+}
+
+#[test]
+fn plans_are_bounded_in_number_and_time() {
+    for file in [
+        "quadruped-reward/many-plans.rhai",
+        "quadruped-reward/endless-plan.rhai",
+    ] {
+        let (src, schema) = hostile(file);
+        let codes = codes_within_a_second(file, src, schema);
+        assert!(codes.contains(&Code::PlanLimit), "{file}: {codes:?}");
+    }
+    // What the checker cannot see is stopped at run time.
+    let schema = lingo::envs::schema("quadruped-reward").unwrap();
+    let src = "reset_reward();\nlet d = 400.0;\nfor i in 0..2 { set_torso_targets(0.3, 0.0, 0.0, (), [0.5, 0.0], 0.0, ()); execute_plan(d); }\n";
+    let program = lingo::runtime::RewardProgram::compile(src, &schema).unwrap();
+    assert!(matches!(
+        program.run(),
+        Err(lingo::runtime::RuntimeError::PlanLimit(_))
+    ));
+}
+
+#[test]
+fn unchanged_terms_are_shared_between_plans() {
+    let schema = lingo::envs::schema("quadruped-reward").unwrap();
+    let src = "set_torso_targets(0.3, 0.0, 0.0, (), [0.5, 0.0], 0.0, ());\nexecute_plan(1);\nexecute_plan(1);\n";
+    let spec = lingo::runtime::RewardProgram::compile(src, &schema)
+        .unwrap()
+        .run()
+        .unwrap();
+    assert!(std::sync::Arc::ptr_eq(
+        &spec.plans[0].terms,
+        &spec.plans[1].terms
+    ));
+}
+
+#[test]
+fn returns_that_leave_a_value_are_diagnosed() {
+    for file in [
+        "panda-pick-and-place/return-inside-value-block.rhai",
+        "panda-pick-and-place/return-inside-if-expression.rhai",
+    ] {
+        let (src, schema) = hostile(file);
+        let codes = codes_within_a_second(file, src, schema);
+        assert_eq!(codes, [Code::FlowInValue], "{file}");
+    }
+    // The same jumps as statements, and a function's final `if`, compile.
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    for ok in [
+        "fn controller(gripper_position) { for i in 0..3 { if i == 1 { return [1.0, 0.0, 0.0]; } } [0.0, 0.0, 0.0] }",
+        "fn controller(gripper_position) { if gripper_position.x > 0.0 { return [1.0, 0.0, 0.0]; } else { [2.0, 0.0, 0.0] } }",
+        "fn controller(gripper_position) { let x = { let s = 0.0; for i in 0..3 { if i == 2 { break; } s += 1.0; } s }; [x, 0.0, 0.0] }",
+    ] {
+        Controller::compile(ok, &schema).unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
+}
+
+#[test]
+fn inclusive_ranges_at_the_edge_run_as_rhai_runs_them() {
+    let (src, schema) = hostile("panda-pick-and-place/inclusive-range-at-max.rhai");
+    let mut c = Controller::compile(&src, &schema).unwrap();
+    let inputs = c.inputs();
+    let mut out = [0.0; 4];
+    c.act(&inputs, &mut out).unwrap();
+    let rhai = lingo::runtime::reference::ReferenceController::new(&src, &schema)
+        .unwrap()
+        .call(&inputs)
+        .unwrap();
+    assert_eq!(out[0], 3.0);
+    assert_eq!(rhai[0], 3.0);
+}
+
+#[test]
+fn schemas_that_the_compiler_could_not_honour_are_refused() {
+    let wide: String = (0..17)
+        .map(|i| format!("{{ name = \"a{i}\", type = \"float\" }}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let toml = format!("name = \"w\"\nkind = \"controller\"\noutput = \"float\"\n[[functions]]\nname = \"wide\"\nkind = \"host\"\nreturns = \"float\"\nparams = [{wide}]\n");
+    let e = lingo::lang::schema::Schema::from_toml(&toml).unwrap_err();
+    assert!(e.to_string().contains("at most 16"), "{e}");
+    let vec_default = "name = \"w\"\nkind = \"controller\"\noutput = \"float\"\n[[functions]]\nname = \"f\"\nkind = \"host\"\nreturns = \"float\"\nparams = [{ name = \"v\", type = \"vec3\", default = 1.0 }]\n";
+    let e = lingo::lang::schema::Schema::from_toml(vec_default).unwrap_err();
+    assert!(e.to_string().contains("take a default"), "{e}");
+    let budget = "name = \"w\"\nkind = \"controller\"\noutput = \"float\"\nmax_operations = 18446744073709551615\n";
+    assert!(lingo::lang::schema::Schema::from_toml(budget).is_err());
+}
+
+#[test]
+fn fixes_find_the_parameter_list_whatever_the_spacing() {
+    for file in [
+        "panda-pick-and-place/fix-missing-input-two-spaces.rhai",
+        "panda-pick-and-place/fix-missing-input-tab.rhai",
+    ] {
+        let (src, schema) = hostile(file);
+        let (fixed, n) = lingo::lang::fix::fix_all(&src, &schema, 16);
+        assert!(n > 0, "{file}: nothing fixed");
+        assert!(
+            lingo::lang::check_source(&fixed, &schema).is_ok(),
+            "{file}:\n{fixed}"
+        );
+        assert!(
+            fixed.contains("controller(gripper_position, object_position)"),
+            "{fixed}"
+        );
+        assert_eq!(
+            fixed.matches("object_position").count(),
+            src.matches("object_position").count() + 1
+        );
+    }
+}
+
+#[test]
+fn the_second_wall_counts_what_the_bound_counts() {
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    let src = "fn h(x) { let s = x; for i in 0..10 { s += 1.0; } s }\nfn controller(gripper_position) { let s = 0.0; for i in 0..5 { for j in 0..4 { s += h(1.0); } } [s, 0.0, 0.0] }";
+    let mut c = Controller::compile(src, &schema).unwrap();
+    let inputs = c.inputs();
+    let mut out = [0.0; 3];
+    c.act(&inputs, &mut out).unwrap();
+    assert_eq!(out[0], 220.0);
+    assert!(
+        c.operations() > 0 && c.operations() <= c.program().op_bound,
+        "{} > {}",
+        c.operations(),
+        c.program().op_bound
+    );
+}
