@@ -201,4 +201,66 @@ fn main() {
     println!("  plain Rust          {t_plain:>10.1} ns/call");
     println!("  lingo compiled      {t_compiled:>10.1} ns/call   {r_fast:>6.2}x plain Rust (target <= 5x)");
     println!("  Rhai evaluator      {t_rhai:>10.1} ns/call   {r_slow:>6.0}x lingo compiled (target >= 100x)");
+
+    second_wall(&schema);
+}
+
+/// A controller that spends its time in loops, as LLM controllers that
+/// smooth or search do: what the run-time operation charge costs there,
+/// compiled with and without it, interleaved in the same run.
+const LOOPS: &str = r#"
+fn controller(gripper_position, object_position, target_position) {
+    let out = zeros(4);
+    let d = object_position - gripper_position;
+    let best = 1e9;
+    for k in 0..16 {
+        let t = k * 0.0625;
+        let p = gripper_position + d * t;
+        let e = norm(target_position - p);
+        if e < best { best = e; }
+    }
+    for i in 0..3 {
+        out[i] = clip(d[i] * 10.0, -0.05, 0.05);
+    }
+    out[3] = min(best, 0.05);
+    out
+}
+"#;
+
+fn second_wall(schema: &lingo::lang::schema::Schema) {
+    use lingo::lang::compile::{compile_with, Options};
+    let program = lingo::lang::check_source(LOOPS, schema)
+        .program
+        .expect("valid");
+    let walled = compile_with(&program, schema, Options { charge_loops: true }).expect("compiles");
+    let open = compile_with(
+        &program,
+        schema,
+        Options {
+            charge_loops: false,
+        },
+    )
+    .expect("compiles");
+    let (mut fw, mut fo) = (walled.new_frame(), open.new_frame());
+    let (mut on, mut off) = (Vec::new(), Vec::new());
+    for _ in 0..11 {
+        on.push(time(100_000, 3, |_| {
+            walled.run(black_box(&mut fw)).unwrap();
+        }));
+        off.push(time(100_000, 3, |_| {
+            open.run(black_box(&mut fo)).unwrap();
+        }));
+    }
+    let ratio: Vec<f64> = on.iter().zip(&off).map(|(a, b)| a / b).collect();
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(|a, b| a.total_cmp(b));
+        v[v.len() / 2]
+    };
+    println!("loop-heavy controller (19 loop trips a call), the second wall (medians over 11 interleaved rounds):");
+    println!("  without the charge  {:>10.1} ns/call", median(off));
+    println!(
+        "  with the charge     {:>10.1} ns/call   {:>6.3}x without",
+        median(on),
+        median(ratio)
+    );
 }
