@@ -336,7 +336,7 @@ fn answers_with_many_blocks_extract_in_linear_time() {
     // 0.9 MB, 1,300 blocks, all relevant and different: quadratic (3.3 s).
     let mut answer = String::new();
     for i in 0..1300 {
-        answer.push_str(&format!("Try {i}:\n```rhai\nfn controller(gripper_position) {{ [{i}.0, 0.0, 0.0] }}\n// {}\n```\n", "x".repeat(600)));
+        answer.push_str(&format!("Try {i}:\n```rhai\nfn controller(gripper_position) {{ [{i}.0, 0.0, 0.0] }}\n// {}\n```\n", "x".repeat(650)));
     }
     assert!(answer.len() > 900_000);
     let codes = codes_within_a_second(
