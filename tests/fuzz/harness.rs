@@ -270,13 +270,7 @@ impl Gen<'_> {
                     _ => {}
                 }
             }
-            let out_kind = match &self.schema.kind {
-                lingo::lang::schema::ProgramKind::Controller { output, .. } => match output {
-                    ValueType::Vec(n) => Kind::Vec(*n as usize),
-                    _ => Kind::Float,
-                },
-                _ => Kind::Float,
-            };
+            let out_kind = self.output_kind();
             let body = self.block_with_tail(1, out_kind);
             out.push_str(&format!("fn controller({}) {body}\n", params.join(", ")));
         } else {
@@ -515,7 +509,7 @@ impl Gen<'_> {
             lingo::lang::schema::ProgramKind::Controller {
                 output: ValueType::Vec(n),
                 ..
-            } if self.fresh > 0 || true => Kind::Vec(*n as usize),
+            } => Kind::Vec(*n as usize),
             _ => Kind::Float,
         }
     }
@@ -566,10 +560,7 @@ impl Gen<'_> {
                         );
                         format!("if {c} {{ {a} }} else {{ {b} }}")
                     }
-                    6 => {
-                        let b = self.block_with_tail(d, Kind::Float);
-                        b
-                    }
+                    6 => self.block_with_tail(d, Kind::Float),
                     7 if !self.helpers.is_empty() => {
                         let (h, n) =
                             self.helpers[self.rng.random_range(0..self.helpers.len())].clone();
