@@ -369,14 +369,26 @@ impl Gen<'_> {
         (r.to_string(), String::new())
     }
 
-    fn block_with_tail(&mut self, depth: usize, tail: Kind) -> String {
-        let mut s = String::from("{ ");
-        let scope = (
+    /// How many locals of each type are visible, to leave a block with.
+    fn scope(&self) -> [usize; 4] {
+        [
             self.floats.len(),
             self.ints.len(),
             self.bools.len(),
             self.vecs.len(),
-        );
+        ]
+    }
+
+    fn restore(&mut self, [f, i, b, v]: [usize; 4]) {
+        self.floats.truncate(f);
+        self.ints.truncate(i);
+        self.bools.truncate(b);
+        self.vecs.truncate(v);
+    }
+
+    fn block_with_tail(&mut self, depth: usize, tail: Kind) -> String {
+        let mut s = String::from("{ ");
+        let scope = self.scope();
         for _ in 0..self.rng.random_range(0..4) {
             let st = self.stmt(depth);
             s.push_str(&st);
@@ -385,31 +397,20 @@ impl Gen<'_> {
         let t = self.expr(tail, depth);
         s.push_str(&t);
         s.push_str(" }");
-        self.floats.truncate(scope.0);
-        self.ints.truncate(scope.1);
-        self.bools.truncate(scope.2);
-        self.vecs.truncate(scope.3);
+        self.restore(scope);
         s
     }
 
     fn stmt_block(&mut self, depth: usize) -> String {
         let mut s = String::from("{ ");
-        let scope = (
-            self.floats.len(),
-            self.ints.len(),
-            self.bools.len(),
-            self.vecs.len(),
-        );
+        let scope = self.scope();
         for _ in 0..self.rng.random_range(1..4) {
             let st = self.stmt(depth);
             s.push_str(&st);
             s.push(' ');
         }
         s.push('}');
-        self.floats.truncate(scope.0);
-        self.ints.truncate(scope.1);
-        self.bools.truncate(scope.2);
-        self.vecs.truncate(scope.3);
+        self.restore(scope);
         s
     }
 
