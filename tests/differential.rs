@@ -132,3 +132,29 @@ fn runtime_errors_agree() {
         assert!(ReferenceController::new(src, &schema).unwrap().call(&inputs).is_err(), "{src}");
     }
 }
+
+/// Float comparisons are IEEE 754 in both paths. Rhai's default build
+/// compares with a relative epsilon (there `1.0 < inf` is false and
+/// `0.1 + 0.2 == 0.3` true); the fuzzer found the difference, and lingo's
+/// reference evaluator registers IEEE comparisons.
+#[test]
+fn float_comparisons_are_ieee_in_both_paths() {
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    let src = "fn controller(gripper_position) {
+        let big = 1e308 * 10.0;
+        let a = if 1.0 < big { 1.0 } else { 0.0 };
+        let b = if 0.1 + 0.2 == 0.3 { 1.0 } else { 0.0 };
+        let c = if !(big >= -0.3) { 1.0 } else { -(2.0) };
+        [a, b, c]
+    }";
+    let mut c = Controller::compile(src, &schema).unwrap();
+    let inputs = c.inputs();
+    let mut out = [0.0; 3];
+    c.act(&inputs, &mut out).unwrap();
+    assert_eq!(out, [1.0, 0.0, -2.0]);
+    let r = ReferenceController::new(src, &schema)
+        .unwrap()
+        .call(&inputs)
+        .unwrap();
+    assert_eq!(r, out.to_vec());
+}

@@ -120,7 +120,44 @@ fn min_max(a: Dynamic, b: Dynamic, is_min: bool) -> Res {
 }
 
 /// Register lingo's builtins, vector operators and properties on `engine`.
+/// Float comparisons as IEEE 754 defines them, which is what lingo means
+/// by `<` and what the compiler does. Rhai's checked build compares floats
+/// with a relative epsilon (`(y - x) / max(|x|, |y|) > EPSILON`), so there
+/// `1.0 < inf` is false and `0.1 + 0.2 == 0.3` true; its `unchecked` build
+/// uses IEEE. The fuzzer found the difference; lingo documents it. With
+/// fast operators off, these registered functions take precedence over
+/// Rhai's built-in ones.
+fn register_ieee_comparisons(engine: &mut Engine) {
+    engine.set_fast_operators(false);
+    macro_rules! compare {
+        ($($op:literal => $f:expr),*) => {$(
+            engine.register_fn($op, |a: f64, b: f64| -> bool { $f(a, b) });
+            engine.register_fn($op, |a: i64, b: f64| -> bool { $f(a as f64, b) });
+            engine.register_fn($op, |a: f64, b: i64| -> bool { $f(a, b as f64) });
+        )*};
+    }
+    // Fast operators off also drops Rhai's built-in unary operators.
+    engine.register_fn("!", |b: bool| !b);
+    engine.register_fn("-", |x: f64| -x);
+    engine.register_fn("-", |x: i64| -> Res {
+        x.checked_neg()
+            .map(Dynamic::from_int)
+            .ok_or_else(|| format!("Negation overflow: -{x}").into())
+    });
+    engine.register_fn("+", |x: f64| x);
+    engine.register_fn("+", |x: i64| x);
+    compare!(
+        "<" => |a: f64, b: f64| a < b,
+        "<=" => |a: f64, b: f64| a <= b,
+        ">" => |a: f64, b: f64| a > b,
+        ">=" => |a: f64, b: f64| a >= b,
+        "==" => |a: f64, b: f64| a == b,
+        "!=" => |a: f64, b: f64| a != b
+    );
+}
+
 fn register_builtins(engine: &mut Engine) {
+    register_ieee_comparisons(engine);
     engine.register_iterator::<std::ops::Range<i64>>();
     engine.register_iterator::<std::ops::RangeInclusive<i64>>();
     #[allow(deprecated)] // `on_var` is marked volatile, not deprecated

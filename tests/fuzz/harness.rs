@@ -810,7 +810,7 @@ pub fn schema_named<'s>(all: &'s [Schema], name: &str) -> Option<&'s Schema> {
 // -------------------------------------------------------------- pipeline
 
 /// Random inputs for a controller: workspace-sized, zeros, far values.
-fn inputs_for(schema: &Schema, rng: &mut ChaCha8Rng) -> Vec<f64> {
+pub fn inputs_for(schema: &Schema, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let width: usize = schema.inputs.iter().map(|i| i.ty.width()).sum();
     (0..width)
         .map(|_| match rng.random_range(0..10) {
