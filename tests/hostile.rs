@@ -381,24 +381,64 @@ fn unchanged_terms_are_shared_between_plans() {
     ));
 }
 
-#[test]
-fn returns_that_leave_a_value_are_diagnosed() {
-    for file in [
-        "panda-pick-and-place/return-inside-value-block.rhai",
-        "panda-pick-and-place/return-inside-if-expression.rhai",
-    ] {
-        let (src, schema) = hostile(file);
-        let codes = codes_within_a_second(file, src, schema);
-        assert_eq!(codes, [Code::FlowInValue], "{file}");
+/// Run `src` compiled and on Rhai's evaluator with `inputs` set by name;
+/// both must give the same action.
+fn same_as_rhai(
+    src: &str,
+    schema: &lingo::lang::schema::Schema,
+    inputs: &[(&str, &[f64])],
+) -> Vec<f64> {
+    let mut c = Controller::compile(src, schema).unwrap_or_else(|e| panic!("{src}: {e}"));
+    let mut i = c.inputs();
+    for (name, v) in inputs {
+        if v.len() == 1 {
+            i.set_scalar(name, v[0]).unwrap();
+        } else {
+            i.set(name, v).unwrap();
+        }
     }
-    // The same jumps as statements, and a function's final `if`, compile.
+    let mut out = vec![0.0; c.output_width()];
+    c.act(&i, &mut out).unwrap();
+    let rhai = lingo::runtime::reference::ReferenceController::new(src, schema)
+        .unwrap()
+        .call(&i)
+        .unwrap();
+    assert_eq!(out, rhai, "{src}");
+    out
+}
+
+#[test]
+fn jumps_that_leave_a_value_behave_as_in_rhai() {
+    // The two reproducers: the `return` inside a value block was dropped
+    // (the gripper moved; Rhai returns zeros), the one inside an `if`
+    // expression was refused by the compiler.
+    let (src, schema) = hostile("panda-pick-and-place/return-inside-value-block.rhai");
+    assert_eq!(same_as_rhai(&src, &schema, &[]), [0.0; 4]);
+    let (src, schema) = hostile("panda-pick-and-place/return-inside-if-expression.rhai");
+    for fingers in [0.03, 0.07] {
+        let out = same_as_rhai(&src, &schema, &[("gripper_finger_distance", &[fingers])]);
+        let want = if fingers > 0.04 {
+            [0.0, 0.0, 0.0, 0.05]
+        } else {
+            [1.0, 0.0, 0.0, 0.0]
+        };
+        assert_eq!(out, want);
+    }
+    // `break` and `continue` out of values inside loops, jumps in
+    // conditions, arguments, helper bodies and a function's result, and a
+    // store that must not happen once the jump is taken.
     let schema = lingo::envs::schema("panda-reach").unwrap();
-    for ok in [
-        "fn controller(gripper_position) { for i in 0..3 { if i == 1 { return [1.0, 0.0, 0.0]; } } [0.0, 0.0, 0.0] }",
-        "fn controller(gripper_position) { if gripper_position.x > 0.0 { return [1.0, 0.0, 0.0]; } else { [2.0, 0.0, 0.0] } }",
-        "fn controller(gripper_position) { let x = { let s = 0.0; for i in 0..3 { if i == 2 { break; } s += 1.0; } s }; [x, 0.0, 0.0] }",
+    for src in [
+        "fn controller(gripper_position) { let s = 0.0; for i in 0..5 { let x = if i == 3 { break; } else { 1.0 }; s += x; } [s, 0.0, 0.0] }",
+        "fn controller(gripper_position) { let s = 0.0; let w = 0.0; for i in 0..5 { s = { if i == 2 { continue; } i * 1.0 } + { w += 1.0; 0.5 }; } [s, w, 0.0] }",
+        "fn controller(gripper_position) { if ({ if gripper_position.x > 0.0 { return [9.0, 0.0, 0.0]; } true }) { [1.0, 0.0, 0.0] } else { [2.0, 0.0, 0.0] } }",
+        "fn h(x) { let y = if x > 0.5 { return x * 2.0; } else { x }; y + 100.0 }\nfn controller(gripper_position) { [h(0.25), h(0.75), clip(h({ if gripper_position.y > 0.0 { return [7.0, 7.0, 7.0]; } 0.1 }), 0.0, 1000.0)] }",
+        "fn controller(gripper_position) { let v = zeros(3); let k = 0; for i in 0..4 { v[{ if i == 3 { break; } i }] = i * 1.0; k += 1; } [v.x + v.y + v.z, k * 1.0, 0.0] }",
+        "fn controller(gripper_position) { gripper_position * { if gripper_position.z < 0.0 { return [0.0, 0.0, -1.0]; } 2.0 } }",
     ] {
-        Controller::compile(ok, &schema).unwrap_or_else(|e| panic!("{ok}: {e}"));
+        for p in [[0.1, 0.2, 0.3], [-0.1, -0.2, -0.3]] {
+            same_as_rhai(src, &schema, &[("gripper_position", &p)]);
+        }
     }
 }
 

@@ -140,9 +140,6 @@ codes! {
     AssignToConstant = "E0223", "assignment to a constant";
     /// Top-level code where only functions may stand.
     TopLevelCode = "E0224", "code outside functions";
-    /// `return`, `break` or `continue` leaving an `if` or block whose value
-    /// is used.
-    FlowInValue = "E0225", "control flow leaving a value";
     /// A reward program that never calls `execute_plan`.
     NoExecutePlan = "E0230", "reward program never plans";
     /// `execute_plan` with a duration that is not positive.

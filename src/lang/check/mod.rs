@@ -8,7 +8,6 @@
 
 mod call;
 mod expr;
-mod flow;
 mod stmt;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -198,9 +197,6 @@ pub(crate) fn check(
     };
     program.op_bound = super::bound::operation_bound(&program);
     let mut diags = checker.diags;
-    for f in &program.functions {
-        flow::check_function(f, &mut diags);
-    }
     // A closure is reported both as a function pointer and as an anonymous
     // function; one error per line says it.
     let mut closure_lines = HashSet::new();

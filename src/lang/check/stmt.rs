@@ -597,10 +597,12 @@ fn is_value_statement(s: &RStmt) -> bool {
     )
 }
 
-/// Whether every path through the block ends in `return`.
+/// Whether a block never completes: it returns, or breaks or continues
+/// the enclosing loop, on every path (so an `if` branch like that has no
+/// value to agree on, as in `let x = if c { break; } else { 1.0 };`).
 pub(super) fn diverges(b: &Block) -> bool {
     b.stmts.iter().any(|s| match s {
-        Stmt::Return(_) => true,
+        Stmt::Return(_) | Stmt::Break | Stmt::Continue => true,
         Stmt::Expr(e) => expr_diverges(e),
         _ => false,
     }) || b.tail.as_ref().is_some_and(expr_diverges)

@@ -11,6 +11,7 @@
 //! a flag in the frame instead of unwinding, so the hot path carries no
 //! `Result`.
 
+mod jumps;
 mod scalar;
 mod stmt;
 mod vector;
@@ -164,6 +165,9 @@ pub struct Frame {
     pub(crate) ops: u64,
     /// The program's trip bound (`bound`): past it, the run stops.
     pub(crate) budget: u64,
+    /// A jump leaving a value, on its way to the enclosing statement
+    /// (`jumps`); `Flow::Normal` otherwise.
+    pub(crate) unwind: Flow,
 }
 
 impl Frame {
@@ -245,7 +249,9 @@ impl Frame {
     }
 
     pub(crate) fn fail(&mut self, e: ExecError) {
-        if self.err.is_none() {
+        // While a jump unwinds, what is still evaluated is never used, and
+        // Rhai would not have run it: its errors do not count.
+        if self.err.is_none() && self.unwind == Flow::Normal {
             self.err = Some(Box::new(e));
         }
     }
@@ -314,6 +320,7 @@ impl Compiled {
     pub fn run(&self, frame: &mut Frame) -> Result<(), ExecError> {
         frame.err = None;
         frame.ops = 0;
+        frame.unwind = Flow::Normal;
         (self.entry)(frame);
         match frame.err.take() {
             None => Ok(()),

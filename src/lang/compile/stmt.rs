@@ -46,6 +46,9 @@ pub(crate) struct Compiler<'p> {
     bodies: Vec<Option<S>>,
     /// Whether loops charge their trips (always, but for measuring).
     pub charge_loops: bool,
+    /// Whether a jump can leave a value anywhere in the program
+    /// (`jumps`): only then is code compiled with the unwind checks.
+    value_jumps: bool,
 }
 
 impl<'p> Compiler<'p> {
@@ -59,6 +62,7 @@ impl<'p> Compiler<'p> {
             ni: 0,
             bodies: vec![None; program.functions.len()],
             charge_loops: true,
+            value_jumps: super::jumps::program_has_value_jumps(program),
         }
     }
 
@@ -118,6 +122,7 @@ impl<'p> Compiler<'p> {
             calls: Vec::new(),
             ops: 0,
             budget: 0,
+            unwind: Flow::Normal,
         }
     }
 
@@ -157,6 +162,11 @@ impl<'p> Compiler<'p> {
     }
 
     fn write_result(&mut self, fi: usize, t: &TExpr, ret: Slot) -> R<S> {
+        if self.value_jumps {
+            if let Some(code) = self.write_result_with_jumps(fi, t, ret)? {
+                return Ok(code);
+            }
+        }
         match &t.kind {
             Expr::If(c, then, els)
                 if t.ty == self.program.functions[fi].ret || t.ty == Ty::Unit =>
@@ -183,6 +193,34 @@ impl<'p> Compiler<'p> {
         }
     }
 
+    /// `write_result` for a result whose value a jump may leave.
+    fn write_result_with_jumps(&mut self, fi: usize, t: &TExpr, ret: Slot) -> R<Option<S>> {
+        use super::jumps::value_may_jump as jumps;
+        let is_branch = matches!(&t.kind, Expr::If(..))
+            && (t.ty == self.program.functions[fi].ret || t.ty == Ty::Unit);
+        Ok(match &t.kind {
+            Expr::If(c, a, b) if is_branch && jumps(c) => {
+                let (h, r) = self.hoist(fi, c)?;
+                let rest = TExpr {
+                    kind: Expr::If(Box::new(r), a.clone(), b.clone()),
+                    ty: t.ty,
+                    span: t.span,
+                };
+                let rest = self.write_result(fi, &rest, ret)?;
+                Some(sequence(vec![h, unwound(), rest]))
+            }
+            Expr::If(..) if is_branch => None,
+            Expr::Block(_) => None,
+            _ if ret == Slot::None => Some(self.stmt(fi, &Stmt::Expr(t.clone()))?),
+            _ if jumps(t) => {
+                let (h, r) = self.hoist(fi, t)?;
+                let rest = self.write_result(fi, &r, ret)?;
+                Some(sequence(vec![h, unwound(), rest]))
+            }
+            _ => None,
+        })
+    }
+
     fn stmts(&mut self, fi: usize, stmts: &[Stmt]) -> R<Vec<S>> {
         stmts.iter().map(|st| self.stmt(fi, st)).collect()
     }
@@ -190,12 +228,133 @@ impl<'p> Compiler<'p> {
     fn block(&mut self, fi: usize, b: &Block) -> R<S> {
         let mut stmts = self.stmts(fi, &b.stmts)?;
         if let Some(t) = &b.tail {
-            stmts.push(self.effect(fi, t)?);
+            stmts.push(if self.value_jumps {
+                self.stmt(fi, &Stmt::Expr(t.clone()))?
+            } else {
+                self.effect(fi, t)?
+            });
         }
         Ok(sequence(stmts))
     }
 
+    /// A fresh local of `fi` holding `e`'s value: the code that computes
+    /// it, and an expression reading it.
+    fn hoist(&mut self, fi: usize, e: &TExpr) -> R<(S, TExpr)> {
+        let slot = self.alloc(e.ty);
+        if slot == Slot::None {
+            // `()` and names hold nothing: evaluate for the effect.
+            let code = self.effect(fi, e)?;
+            let kind = if e.ty == Ty::Unit {
+                Expr::Unit
+            } else {
+                e.kind.clone()
+            };
+            return Ok((
+                code,
+                TExpr {
+                    kind,
+                    ty: e.ty,
+                    span: e.span,
+                },
+            ));
+        }
+        let local = LocalId(self.locals[fi].len() as u32);
+        self.locals[fi].push(slot);
+        let code = self.store_stmt(fi, e, slot)?;
+        Ok((
+            code,
+            TExpr {
+                kind: Expr::Local(local),
+                ty: e.ty,
+                span: e.span,
+            },
+        ))
+    }
+
+    /// A statement whose values may be left by a jump (`jumps`): its
+    /// values go to temporaries first, then a check turns a pending jump
+    /// into the statement's flow, and only then does the statement store
+    /// anything. `None` when the statement has no such value.
+    fn stmt_with_jumps(&mut self, fi: usize, st: &Stmt) -> R<Option<S>> {
+        use super::jumps::value_may_jump as jumps;
+        let mut code: Vec<S> = Vec::new();
+        let rest = match st {
+            Stmt::Let(l, e) if jumps(e) => {
+                let (h, r) = self.hoist(fi, e)?;
+                code.push(h);
+                Stmt::Let(*l, r)
+            }
+            Stmt::Return(e) if jumps(e) => {
+                let (h, r) = self.hoist(fi, e)?;
+                code.push(h);
+                Stmt::Return(r)
+            }
+            Stmt::Assign(place, op, e)
+                if jumps(e) || matches!(place, Place::Index(_, i) if jumps(i)) =>
+            {
+                // Rhai evaluates the value before the target's index.
+                let (h, r) = self.hoist(fi, e)?;
+                code.push(h);
+                let place = match place {
+                    Place::Index(l, i) => {
+                        let (h, ri) = self.hoist(fi, i)?;
+                        code.push(h);
+                        Place::Index(*l, ri)
+                    }
+                    other => other.clone(),
+                };
+                Stmt::Assign(place, *op, r)
+            }
+            Stmt::Expr(e) => match &e.kind {
+                Expr::If(c, t, x) if jumps(c) => {
+                    let (h, r) = self.hoist(fi, c)?;
+                    code.push(h);
+                    Stmt::Expr(TExpr {
+                        kind: Expr::If(Box::new(r), t.clone(), x.clone()),
+                        ty: e.ty,
+                        span: e.span,
+                    })
+                }
+                Expr::Schema(i, args) | Expr::Call(i, args) if args.iter().any(jumps) => {
+                    // Every argument, in order, so the order of evaluation
+                    // stays Rhai's.
+                    let mut hoisted = Vec::with_capacity(args.len());
+                    for a in args {
+                        let (h, r) = self.hoist(fi, a)?;
+                        code.push(h);
+                        hoisted.push(r);
+                    }
+                    let kind = match &e.kind {
+                        Expr::Schema(..) => Expr::Schema(*i, hoisted),
+                        _ => Expr::Call(*i, hoisted),
+                    };
+                    Stmt::Expr(TExpr {
+                        kind,
+                        ty: e.ty,
+                        span: e.span,
+                    })
+                }
+                Expr::If(..) | Expr::Block(_) => return Ok(None),
+                _ if jumps(e) => {
+                    code.push(self.effect(fi, e)?);
+                    code.push(unwound());
+                    return Ok(Some(sequence(code)));
+                }
+                _ => return Ok(None),
+            },
+            _ => return Ok(None),
+        };
+        code.push(unwound());
+        code.push(self.stmt(fi, &rest)?);
+        Ok(Some(sequence(code)))
+    }
+
     fn stmt(&mut self, fi: usize, st: &Stmt) -> R<S> {
+        if self.value_jumps {
+            if let Some(code) = self.stmt_with_jumps(fi, st)? {
+                return Ok(code);
+            }
+        }
         Ok(match st {
             Stmt::Let(l, e) => {
                 let slot = self.local_slot(fi, *l);
@@ -422,6 +581,20 @@ impl<'p> Compiler<'p> {
     /// Code that evaluates `e` for its effects only.
     fn effect(&mut self, fi: usize, e: &TExpr) -> R<S> {
         Ok(match &e.kind {
+            Expr::If(c, then, els)
+                if self.value_jumps
+                    && if_chain(e)
+                        .0
+                        .iter()
+                        .skip(1)
+                        .any(|(c, _)| super::jumps::value_may_jump(c)) =>
+            {
+                // A later arm's condition may jump: one level at a time,
+                // so the `else` block hoists it where it is evaluated.
+                let arm = (self.bool(fi, c)?, self.block(fi, then)?);
+                let last = self.block(fi, els)?;
+                branches(vec![arm], last)
+            }
             Expr::If(..) => {
                 let (arms, last) = if_chain(e);
                 let mut compiled = Vec::with_capacity(arms.len());
@@ -476,21 +649,16 @@ impl<'p> Compiler<'p> {
         })
     }
 
-    /// A value-yielding `if`/block: statements then a tail.
-    fn value_block<'e>(&mut self, fi: usize, b: &'e Block) -> R<(S, &'e TExpr)> {
-        let Some(t) = &b.tail else {
-            return Err(CompileError::Unsupported {
-                what: "a branch without a value where one is needed".into(),
-                span: Span::point(0),
-            });
+    /// A value-yielding `if`/block: its statements, and the code writing
+    /// its tail to `slot`. A block with no tail always jumps away (the
+    /// checker typed it as diverging), so it writes nothing.
+    fn value_block(&mut self, fi: usize, b: &Block, slot: Slot) -> R<(S, V)> {
+        let stmts = sequence(self.stmts(fi, &b.stmts)?);
+        let write: V = match &b.tail {
+            Some(t) => self.store(fi, t, slot)?,
+            None => Box::new(|_| Flow::Normal),
         };
-        if b.stmts
-            .iter()
-            .any(|st| matches!(st, Stmt::Return(_) | Stmt::Break | Stmt::Continue))
-        {
-            return Err(unsupported("`return` inside an expression", t));
-        }
-        Ok((sequence(self.stmts(fi, &b.stmts)?), t))
+        Ok((stmts, write))
     }
 
     pub(super) fn float(&mut self, fi: usize, e: &TExpr) -> R<CF> {
@@ -528,9 +696,32 @@ impl<'p> Compiler<'p> {
         let code: V = match &e.kind {
             Expr::If(c, then, els) => {
                 let c = self.bool(fi, c)?.code();
-                let (ts, tt) = self.value_block(fi, then)?;
-                let (es, et) = self.value_block(fi, els)?;
-                let (tw, ew) = (self.store(fi, tt, slot)?, self.store(fi, et, slot)?);
+                let (ts, tw) = self.value_block(fi, then, slot)?;
+                let (es, ew) = self.value_block(fi, els, slot)?;
+                if self.value_jumps {
+                    return Ok((
+                        Box::new(move |f| {
+                            // Skipped while a jump unwinds; a jump out of a
+                            // branch is handed to the enclosing statement.
+                            if f.unwind != Flow::Normal {
+                                return Flow::Normal;
+                            }
+                            let take = c(f);
+                            if f.unwind != Flow::Normal {
+                                return Flow::Normal;
+                            }
+                            let (stmts, write) = if take { (&ts, &tw) } else { (&es, &ew) };
+                            match stmts(f) {
+                                Flow::Normal => write(f),
+                                flow => {
+                                    f.unwind = flow;
+                                    Flow::Normal
+                                }
+                            }
+                        }),
+                        at,
+                    ));
+                }
                 Box::new(move |f| {
                     if c(f) {
                         ts(f);
@@ -542,8 +733,24 @@ impl<'p> Compiler<'p> {
                 })
             }
             Expr::Block(b) => {
-                let (bs, bt) = self.value_block(fi, b)?;
-                let w = self.store(fi, bt, slot)?;
+                let (bs, w) = self.value_block(fi, b, slot)?;
+                if self.value_jumps {
+                    return Ok((
+                        Box::new(move |f| {
+                            if f.unwind != Flow::Normal {
+                                return Flow::Normal;
+                            }
+                            match bs(f) {
+                                Flow::Normal => w(f),
+                                flow => {
+                                    f.unwind = flow;
+                                    Flow::Normal
+                                }
+                            }
+                        }),
+                        at,
+                    ));
+                }
                 Box::new(move |f| {
                     bs(f);
                     w(f)
@@ -958,9 +1165,14 @@ impl<'p> Compiler<'p> {
             let width = arg.ty.vec_dim().map_or(1, usize::from);
             copies.push((tmp, self.local_slot(callee, p), width));
         }
+        let guard = self.value_jumps;
         Ok(s(move |f| {
             for e in &evals {
                 e(f);
+            }
+            // While a jump unwinds, Rhai would not have made this call.
+            if guard && f.unwind != Flow::Normal {
+                return Flow::Normal;
             }
             for &(from, to, n) in &copies {
                 match (from, to) {
@@ -1012,9 +1224,13 @@ impl<'p> Compiler<'p> {
             _ => (1, false),
         };
         let span = e.span;
+        let guard = self.value_jumps;
         Ok(Box::new(move |f: &mut Frame| {
             for ev in &evals {
                 ev(f);
+            }
+            if guard && f.unwind != Flow::Normal {
+                return Flow::Normal;
             }
             // Fixed-size buffers: no allocation per call.
             let mut out = [0.0f64; MAX_VECTOR_DIM as usize];
@@ -1248,6 +1464,11 @@ fn branches(arms: Vec<(CB, S)>, last: S) -> S {
         }
         last(f)
     })
+}
+
+/// A pending jump (`Frame::unwind`) as this statement's flow, cleared.
+fn unwound() -> S {
+    s(|f| std::mem::replace(&mut f.unwind, Flow::Normal))
 }
 
 fn sequence(mut stmts: Vec<S>) -> S {
