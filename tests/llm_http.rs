@@ -74,6 +74,32 @@ struct Server {
     received: Arc<Mutex<Vec<Received>>>,
 }
 
+/// Read one request: its headers (lowercased names) and body.
+fn read_request(stream: &std::net::TcpStream) -> (Vec<(String, String)>, Vec<u8>) {
+    let mut reader = BufReader::new(stream.try_clone().unwrap());
+    let mut headers = Vec::new();
+    let mut line = String::new();
+    reader.read_line(&mut line).unwrap(); // request line
+    loop {
+        line.clear();
+        reader.read_line(&mut line).unwrap();
+        let l = line.trim_end();
+        if l.is_empty() {
+            break;
+        }
+        if let Some((n, v)) = l.split_once(':') {
+            headers.push((n.trim().to_ascii_lowercase(), v.trim().to_string()));
+        }
+    }
+    let len: usize = headers
+        .iter()
+        .find(|(n, _)| n == "content-length")
+        .map_or(0, |(_, v)| v.parse().unwrap());
+    let mut body = vec![0; len];
+    reader.read_exact(&mut body).unwrap();
+    (headers, body)
+}
+
 /// Serve `replies` in order (the last one repeats), one per connection.
 fn serve(replies: Vec<Reply>) -> Server {
     let listener = TcpListener::bind("127.0.0.1:0").unwrap();
@@ -86,27 +112,7 @@ fn serve(replies: Vec<Reply>) -> Server {
             let Ok(mut stream) = stream else { continue };
             let reply = replies[i.min(replies.len() - 1)].clone();
             i += 1;
-            let mut reader = BufReader::new(stream.try_clone().unwrap());
-            let mut headers = Vec::new();
-            let mut line = String::new();
-            reader.read_line(&mut line).unwrap(); // request line
-            loop {
-                line.clear();
-                reader.read_line(&mut line).unwrap();
-                let l = line.trim_end();
-                if l.is_empty() {
-                    break;
-                }
-                if let Some((n, v)) = l.split_once(':') {
-                    headers.push((n.trim().to_ascii_lowercase(), v.trim().to_string()));
-                }
-            }
-            let len: usize = headers
-                .iter()
-                .find(|(n, _)| n == "content-length")
-                .map_or(0, |(_, v)| v.parse().unwrap());
-            let mut body = vec![0; len];
-            reader.read_exact(&mut body).unwrap();
+            let (headers, body) = read_request(&stream);
             log.lock().unwrap().push(Received {
                 headers,
                 body: serde_json::from_slice(&body).unwrap_or(serde_json::Value::Null),
@@ -493,20 +499,7 @@ fn serve_flood(total: usize, claim: Option<u64>) -> String {
     thread::spawn(move || {
         // One connection at most: the client does not retry a fatal error.
         if let Some(Ok(mut stream)) = listener.incoming().next() {
-            let mut reader = BufReader::new(stream.try_clone().unwrap());
-            let mut line = String::new();
-            let mut len = 0usize;
-            loop {
-                line.clear();
-                if reader.read_line(&mut line).unwrap_or(0) == 0 || line.trim_end().is_empty() {
-                    break;
-                }
-                if let Some(v) = line.to_ascii_lowercase().strip_prefix("content-length:") {
-                    len = v.trim().parse().unwrap_or(0);
-                }
-            }
-            let mut body = vec![0; len];
-            let _ = reader.read_exact(&mut body);
+            read_request(&stream);
             let head = match claim {
                 Some(n) => format!("HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: {n}\r\n\r\n"),
                 None => "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nConnection: close\r\n\r\n".to_string(),
