@@ -158,3 +158,26 @@ fn float_comparisons_are_ieee_in_both_paths() {
         .unwrap();
     assert_eq!(r, out.to_vec());
 }
+
+/// Rhai passes a variable operand by reference and reads it when the
+/// operator or function runs, after every operand is evaluated; the
+/// compiler defers such reads where a later operand assigns. Found by the
+/// fuzzer (`a + { a = 2.0; 1.0 }` was 2.0 compiled, 3.0 in Rhai).
+#[test]
+fn variable_operands_are_read_when_the_operator_runs() {
+    let schema = lingo::envs::schema("panda-pick-and-place").unwrap();
+    for src in [
+        "fn controller(gripper_finger_distance) { let a = gripper_finger_distance + { gripper_finger_distance *= 2.0; 10.0 }; [a, 0.0, 0.0, 0.0] }",
+        "fn controller(gripper_position) { let a = 1.0; let b = max(a, { a = 20.0; 10.0 }); let c = a < { a = -1.0; 0.0 }; [b, if c { 1.0 } else { 0.0 }, a, 0.0] }",
+        "fn controller(gripper_position) { let v = [1.0, 1.0, 1.0]; let w = v + { v = [5.0, 5.0, 5.0]; [1.0, 1.0, 1.0] }; let x = v.x + { v.x = 7.0; 1.0 }; [w.x, x, v.x, 0.0] }",
+        "fn controller(gripper_position) { let k = 1; let j = k * { k = 3; 2 }; let v = [1.0, 1.0, 1.0]; let w = [v.x, { v.x = 5.0; 1.0 }, v.x]; [j * 1.0, w.x, w.z, 0.0] }",
+    ] {
+        let mut c = Controller::compile(src, &schema).unwrap();
+        let mut inputs = c.inputs();
+        inputs.set_scalar("gripper_finger_distance", 0.04).unwrap();
+        let mut out = [0.0; 4];
+        c.act(&inputs, &mut out).unwrap();
+        let r = ReferenceController::new(src, &schema).unwrap().call(&inputs).unwrap();
+        assert_eq!(out.to_vec(), r, "{src}");
+    }
+}

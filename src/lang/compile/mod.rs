@@ -11,7 +11,7 @@
 //! a flag in the frame instead of unwinding, so the hot path carries no
 //! `Result`.
 
-mod jumps;
+mod effects;
 mod scalar;
 mod stmt;
 mod vector;
@@ -166,7 +166,7 @@ pub struct Frame {
     /// The program's trip bound (`bound`): past it, the run stops.
     pub(crate) budget: u64,
     /// A jump leaving a value, on its way to the enclosing statement
-    /// (`jumps`); `Flow::Normal` otherwise.
+    /// (`effects`); `Flow::Normal` otherwise.
     pub(crate) unwind: Flow,
 }
 

@@ -47,8 +47,11 @@ pub(crate) struct Compiler<'p> {
     /// Whether loops charge their trips (always, but for measuring).
     pub charge_loops: bool,
     /// Whether a jump can leave a value anywhere in the program
-    /// (`jumps`): only then is code compiled with the unwind checks.
+    /// (`effects`): only then is code compiled with the unwind checks.
     value_jumps: bool,
+    /// Whether a value anywhere in the program assigns a variable
+    /// (`effects`): only then are variable reads deferred.
+    value_assigns: bool,
 }
 
 impl<'p> Compiler<'p> {
@@ -62,7 +65,8 @@ impl<'p> Compiler<'p> {
             ni: 0,
             bodies: vec![None; program.functions.len()],
             charge_loops: true,
-            value_jumps: super::jumps::program_has_value_jumps(program),
+            value_jumps: super::effects::program_has_value_jumps(program),
+            value_assigns: super::effects::program_has_value_assigns(program),
         }
     }
 
@@ -195,7 +199,7 @@ impl<'p> Compiler<'p> {
 
     /// `write_result` for a result whose value a jump may leave.
     fn write_result_with_jumps(&mut self, fi: usize, t: &TExpr, ret: Slot) -> R<Option<S>> {
-        use super::jumps::value_may_jump as jumps;
+        use super::effects::value_may_jump as jumps;
         let is_branch = matches!(&t.kind, Expr::If(..))
             && (t.ty == self.program.functions[fi].ret || t.ty == Ty::Unit);
         Ok(match &t.kind {
@@ -271,12 +275,81 @@ impl<'p> Compiler<'p> {
         ))
     }
 
-    /// A statement whose values may be left by a jump (`jumps`): its
+    /// An operator or call whose later operand may assign a variable that
+    /// an earlier one reads (`effects`): every operand but a bare variable
+    /// or a literal goes to a temporary first, in order, and the rewritten
+    /// node reads the variables when it runs, after all of them, as Rhai
+    /// does. `None` when nothing needs deferring.
+    fn defer_reads(&mut self, fi: usize, e: &TExpr) -> R<Option<(S, TExpr)>> {
+        if !self.value_assigns {
+            return Ok(None);
+        }
+        let args: Vec<&TExpr> = match &e.kind {
+            Expr::Binary(_, a, b) => vec![a, b],
+            Expr::Builtin(_, xs) | Expr::Call(_, xs) | Expr::Schema(_, xs) => xs.iter().collect(),
+            _ => return Ok(None),
+        };
+        let plain = |a: &TExpr| {
+            matches!(
+                a.kind,
+                Expr::Local(_)
+                    | Expr::Float(_)
+                    | Expr::Int(_)
+                    | Expr::Bool(_)
+                    | Expr::Unit
+                    | Expr::Name { .. }
+            )
+        };
+        let Some(last) = args.iter().rposition(|a| super::effects::value_assigns(a)) else {
+            return Ok(None);
+        };
+        if !args[..last]
+            .iter()
+            .any(|a| matches!(a.kind, Expr::Local(_)) || !plain(a))
+        {
+            return Ok(None);
+        }
+        let mut setup = Vec::new();
+        let mut new_args = Vec::with_capacity(args.len());
+        for a in args {
+            if plain(a) {
+                new_args.push(a.clone());
+            } else {
+                let (h, r) = self.hoist(fi, a)?;
+                setup.push(h);
+                new_args.push(r);
+            }
+        }
+        let kind = match &e.kind {
+            Expr::Binary(op, ..) => {
+                let mut it = new_args.into_iter();
+                let (a, b) = (it.next(), it.next());
+                match (a, b) {
+                    (Some(a), Some(b)) => Expr::Binary(*op, Box::new(a), Box::new(b)),
+                    _ => return Ok(None),
+                }
+            }
+            Expr::Builtin(b, _) => Expr::Builtin(*b, new_args),
+            Expr::Call(i, _) => Expr::Call(*i, new_args),
+            Expr::Schema(i, _) => Expr::Schema(*i, new_args),
+            _ => return Ok(None),
+        };
+        Ok(Some((
+            sequence(setup),
+            TExpr {
+                kind,
+                ty: e.ty,
+                span: e.span,
+            },
+        )))
+    }
+
+    /// A statement whose values may be left by a jump (`effects`): its
     /// values go to temporaries first, then a check turns a pending jump
     /// into the statement's flow, and only then does the statement store
     /// anything. `None` when the statement has no such value.
     fn stmt_with_jumps(&mut self, fi: usize, st: &Stmt) -> R<Option<S>> {
-        use super::jumps::value_may_jump as jumps;
+        use super::effects::value_may_jump as jumps;
         let mut code: Vec<S> = Vec::new();
         let rest = match st {
             Stmt::Let(l, e) if jumps(e) => {
@@ -580,6 +653,10 @@ impl<'p> Compiler<'p> {
 
     /// Code that evaluates `e` for its effects only.
     fn effect(&mut self, fi: usize, e: &TExpr) -> R<S> {
+        if let Some((setup, e)) = self.defer_reads(fi, e)? {
+            let rest = self.effect(fi, &e)?;
+            return Ok(sequence(vec![setup, rest]));
+        }
         Ok(match &e.kind {
             Expr::If(c, then, els)
                 if self.value_jumps
@@ -587,7 +664,7 @@ impl<'p> Compiler<'p> {
                         .0
                         .iter()
                         .skip(1)
-                        .any(|(c, _)| super::jumps::value_may_jump(c)) =>
+                        .any(|(c, _)| super::effects::value_may_jump(c)) =>
             {
                 // A later arm's condition may jump: one level at a time,
                 // so the `else` block hoists it where it is evaluated.
@@ -662,6 +739,13 @@ impl<'p> Compiler<'p> {
     }
 
     pub(super) fn float(&mut self, fi: usize, e: &TExpr) -> R<CF> {
+        if let Some((setup, e)) = self.defer_reads(fi, e)? {
+            let inner = self.float(fi, &e)?.code();
+            return Ok(CF::Code(Box::new(move |f| {
+                setup(f);
+                inner(f)
+            })));
+        }
         Ok(match &e.kind {
             Expr::Float(x) => CF::Const(*x),
             Expr::Local(l) => CF::Slot(self.fslot(fi, *l)),
@@ -886,6 +970,13 @@ impl<'p> Compiler<'p> {
     }
 
     pub(super) fn int(&mut self, fi: usize, e: &TExpr) -> R<CI> {
+        if let Some((setup, e)) = self.defer_reads(fi, e)? {
+            let inner = self.int(fi, &e)?.code();
+            return Ok(CI::Code(Box::new(move |f| {
+                setup(f);
+                inner(f)
+            })));
+        }
         Ok(match &e.kind {
             Expr::Int(i) => CI::Const(*i),
             Expr::Local(l) => CI::Slot(self.islot(fi, *l)),
@@ -957,6 +1048,13 @@ impl<'p> Compiler<'p> {
     }
 
     pub(super) fn bool(&mut self, fi: usize, e: &TExpr) -> R<CB> {
+        if let Some((setup, e)) = self.defer_reads(fi, e)? {
+            let inner = self.bool(fi, &e)?.code();
+            return Ok(CB::Code(Box::new(move |f| {
+                setup(f);
+                inner(f)
+            })));
+        }
         Ok(match &e.kind {
             Expr::Bool(b) => CB::Const(*b),
             Expr::Local(l) => CB::Slot(self.islot(fi, *l)),
@@ -1005,6 +1103,18 @@ impl<'p> Compiler<'p> {
     /// written, so `v = v * 2.0` is safe); other forms may leave the value
     /// elsewhere, and `CV::store` copies it.
     fn vector_at(&mut self, fi: usize, e: &TExpr, into: Option<usize>) -> R<CV> {
+        if let Some((setup, e)) = self.defer_reads(fi, e)? {
+            let inner = self.vector_at(fi, &e, into)?;
+            let (base, n, code) = (inner.base, inner.n, inner.code);
+            return Ok(CV {
+                base,
+                n,
+                code: Some(vector::v(move |f| {
+                    setup(f);
+                    CV::eval(&code, f);
+                })),
+            });
+        }
         let n = e.ty.vec_dim().unwrap_or(0) as usize;
         Ok(match &e.kind {
             Expr::Local(l) => CV::at(self.fslot(fi, *l), n),
@@ -1043,12 +1153,12 @@ impl<'p> Compiler<'p> {
                 let dst = into.unwrap_or_else(|| self.alloc_f(n));
                 match (a.ty, b.ty) {
                     (Ty::Vec(_), Ty::Vec(_)) => {
-                        let a = self.vector_stable(fi, a, b)?;
+                        let a = self.vector(fi, a)?;
                         let b = self.vector(fi, b)?;
                         vector::vec_vec(*op, a, b, dst)
                     }
                     (Ty::Vec(_), _) => {
-                        let a = self.vector_stable(fi, a, b)?;
+                        let a = self.vector(fi, a)?;
                         let b = self.float(fi, b)?;
                         vector::vec_scalar(*op, a, b, false, dst)
                     }
@@ -1073,24 +1183,6 @@ impl<'p> Compiler<'p> {
             }
             _ => return Err(unsupported("this vector expression", e)),
         })
-    }
-
-    /// The left operand of a vector operation. If the right one may assign
-    /// to variables (a block or `if` inside an expression), copy the left
-    /// value first so it is read before the right side runs, as Rhai does.
-    fn vector_stable(&mut self, fi: usize, a: &TExpr, b: &TExpr) -> R<CV> {
-        let v = self.vector(fi, a)?;
-        if v.code.is_none() && may_assign(b) {
-            let dst = self.alloc_f(v.n);
-            let n = v.n;
-            let store = v.store(dst);
-            return Ok(CV {
-                base: dst,
-                n,
-                code: Some(store),
-            });
-        }
-        Ok(v)
     }
 
     fn operand(&mut self, fi: usize, e: &TExpr) -> R<Operand> {
@@ -1530,19 +1622,4 @@ fn sequence(mut stmts: Vec<S>) -> S {
             Flow::Normal
         }),
     }
-}
-
-/// Whether evaluating `e` may assign to a variable of the enclosing scope.
-fn may_assign(e: &TExpr) -> bool {
-    let mut found = false;
-    crate::lang::ir::visit_expr(e, &mut |x: &TExpr| match &x.kind {
-        Expr::If(_, t, f) => found |= has_assign(t) || has_assign(f),
-        Expr::Block(inner) => found |= has_assign(inner),
-        _ => {}
-    });
-    found
-}
-
-fn has_assign(b: &Block) -> bool {
-    b.stmts.iter().any(|s| matches!(s, Stmt::Assign(..)))
 }

@@ -37,7 +37,7 @@ impl CV {
 
     /// Run the code (if any) and return the base.
     #[inline(always)]
-    fn eval(code: &Option<V>, f: &mut Frame) {
+    pub(super) fn eval(code: &Option<V>, f: &mut Frame) {
         if let Some(c) = code {
             c(f);
         }

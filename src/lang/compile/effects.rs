@@ -1,6 +1,9 @@
-//! Which expressions can be left by a jump: `return`, `break` or
-//! `continue` inside an `if` or block whose value is used, as in
-//! `let x = if c { return a; } else { 1.0 };`, which Rhai runs.
+//! What evaluating an expression can do besides yielding a value, which
+//! the compiler must order as Rhai does.
+//!
+//! **Jumps.** A `return`, `break` or `continue` inside an `if` or block
+//! whose value is used, as in `let x = if c { return a; } else { 1.0 };`,
+//! which Rhai runs.
 //!
 //! A closure computing a value returns a number and has nowhere to send a
 //! jump, so such a jump sets `Frame::unwind` instead; the enclosing
@@ -8,6 +11,13 @@
 //! and turns it back into a [`Flow`](super::Flow), before any store. Only
 //! code this analysis marks pays for the checks: programs without such
 //! jumps compile exactly as before.
+//!
+//! **Assignments.** A block inside an expression may assign a variable
+//! that an earlier operand reads: `a + { a = 2.0; 1.0 }`. Rhai passes a
+//! variable operand by reference and reads it when the operator runs,
+//! after every operand, so that is 3.0; the compiler defers such reads the
+//! same way (`Compiler::defer_reads`), again only where this analysis
+//! finds an assignment inside a value.
 
 use crate::lang::ir::{visit_expr, Block, Expr, Place, Program, Stmt, TExpr};
 
@@ -86,4 +96,34 @@ fn visit_shallow<'e>(e: &'e TExpr, f: &mut dyn FnMut(&'e TExpr)) {
         Expr::If(c, _, _) => visit_shallow(c, f),
         _ => {}
     }
+}
+
+/// Whether any `if` or block used as a value in `p` assigns a variable.
+pub(super) fn program_has_value_assigns(p: &Program) -> bool {
+    p.functions.iter().any(|f| {
+        let mut found = false;
+        crate::lang::ir::visit_exprs(&f.body, &mut |e| found |= value_assigns(e));
+        found
+    })
+}
+
+/// Whether evaluating `e` may assign a variable: an `if` or block inside
+/// it has an assignment, at any depth.
+pub(super) fn value_assigns(e: &TExpr) -> bool {
+    let mut found = false;
+    visit_expr(e, &mut |x| match &x.kind {
+        Expr::If(_, t, f) => found |= block_assigns(t) || block_assigns(f),
+        Expr::Block(b) => found |= block_assigns(b),
+        _ => {}
+    });
+    found
+}
+
+fn block_assigns(b: &Block) -> bool {
+    b.stmts.iter().any(|s| match s {
+        Stmt::Assign(..) => true,
+        Stmt::For { body, .. } => block_assigns(body),
+        Stmt::Let(_, e) | Stmt::Expr(e) | Stmt::Return(e) => value_assigns(e),
+        Stmt::Break | Stmt::Continue => false,
+    }) || b.tail.as_ref().is_some_and(value_assigns)
 }
