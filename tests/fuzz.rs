@@ -23,6 +23,11 @@ fn fuzz_bounded_run_and_hostile_corpus_keep_every_promise() {
             .unwrap_or_else(|| panic!("no schema {name}"));
         harness::run_one(text, &schema, 0, &mut stats);
     }
+    // The hostile inputs too large to keep as files.
+    for (_, name, text) in harness::generated_hostile() {
+        let schema = lingo::envs::schema(name).expect("bundled");
+        harness::run_one(&text, &schema, 0, &mut stats);
+    }
     // Seeds 0..N of every family: deterministic, so a failure here is
     // reproduced by the same seed in the long run.
     for seed in 0..200 {

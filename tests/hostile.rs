@@ -4,6 +4,9 @@
 //! takes milliseconds, so the one-second bound is a liveness check, not a
 //! speed measurement.
 
+#[path = "fuzz/harness.rs"]
+mod harness;
+
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -224,93 +227,31 @@ fn operation_bounds_saturate_instead_of_wrapping() {
 
 #[test]
 fn helper_instances_are_capped() {
-    // A chain of 16 helpers of 16 parameters, each calling the previous
-    // twice with one argument turned from int to float: 2^16 instances
-    // uncapped (3.8 s, 370 MB; at 20, 6.9 GB).
-    let mut src = String::new();
-    let params: Vec<String> = (0..16).map(|i| format!("p{i}")).collect();
-    src.push_str(&format!("fn h0({}) {{ p0 }}\n", params.join(", ")));
-    for k in 1..20 {
-        let mut a: Vec<String> = params.clone();
-        let mut b: Vec<String> = params.clone();
-        a[k % 16] = "1".into();
-        b[k % 16] = "1.0".into();
-        src.push_str(&format!(
-            "fn h{k}({}) {{ h{}({}) + h{}({}) }}\n",
-            params.join(", "),
-            k - 1,
-            a.join(", "),
-            k - 1,
-            b.join(", ")
-        ));
-    }
-    let args = vec!["0.0"; 16].join(", ");
-    src.push_str(&format!(
-        "fn controller(gripper_position) {{ let s = h19({args}); [s, 0.0, 0.0] }}\n"
-    ));
-    let codes = codes_within_a_second(
-        "helper chain",
-        src,
-        lingo::envs::schema("panda-reach").unwrap(),
-    );
+    let (src, schema) = harness::generated("helper-chain");
+    let codes = codes_within_a_second("helper chain", src, schema);
     assert!(codes.contains(&Code::TooManyInstances), "{codes:?}");
 }
 
 #[test]
 fn reward_helpers_calling_twice_check_in_linear_time() {
-    // 26 levels of helpers each calling the previous twice: the plan count
-    // was recomputed without memo (15 s).
-    let mut src = String::from("fn h0() { execute_plan(1); }\n");
-    for k in 1..26 {
-        src.push_str(&format!("fn h{k}() {{ h{}(); h{}(); }}\n", k - 1, k - 1));
-    }
-    src.push_str("reset_reward();\nh25();\n");
-    let codes = codes_within_a_second(
-        "plan chain",
-        src,
-        lingo::envs::schema("quadruped-reward").unwrap(),
-    );
-    assert!(!codes.is_empty(), "accepted");
+    let (src, schema) = harness::generated("plan-chain");
+    let codes = codes_within_a_second("plan chain", src, schema);
+    assert!(codes.contains(&Code::PlanLimit), "{codes:?}");
 }
 
 #[test]
 fn thousands_of_unknown_names_check_quickly() {
-    // Hundreds of locals and thousands of unknown references (each once
-    // searched every visible name: minutes).
-    let mut src = String::from("fn controller(gripper_position) {\n");
-    for i in 0..400 {
-        src.push_str(&format!("let local_{i} = 1.0;\n"));
-    }
-    src.push_str("let r = 0.0;\n");
-    for i in 0..3000 {
-        src.push_str(&format!("r = unknown_{i} + other_{i};\n"));
-    }
-    src.push_str("gripper_position }\n");
-    let codes = codes_within_a_second(
-        "unknown names",
-        src,
-        lingo::envs::schema("panda-reach").unwrap(),
-    );
+    let (src, schema) = harness::generated("unknown-names");
+    let codes = codes_within_a_second("unknown names", src, schema);
     assert!(codes.contains(&Code::UnknownVariable));
-    // Thousands of locals are refused before Rhai's parser, whose lookups
-    // are quadratic.
-    let many: String = (0..3000).map(|i| format!("let l{i} = 1.0;\n")).collect();
-    let codes = codes_within_a_second(
-        "many locals",
-        format!("fn controller(gripper_position) {{\n{many}gripper_position }}\n"),
-        lingo::envs::schema("panda-reach").unwrap(),
-    );
+    let (src, schema) = harness::generated("many-locals");
+    let codes = codes_within_a_second("many locals", src, schema);
     assert_eq!(codes, [Code::SourceLimit]);
 }
 
 #[test]
 fn a_one_line_file_of_bad_arguments_renders_briefly() {
-    // 40 KB on one line, every call wrong: each snippet reprinted the line
-    // (481 MB of output in 26 s).
-    let line: String = (0..1500)
-        .map(|_| "set_l2_distance_reward(1, 2); ")
-        .collect();
-    let schema = lingo::envs::schema("manipulator-reward").unwrap();
+    let (line, schema) = harness::generated("one-line-bad-arguments");
     let start = std::time::Instant::now();
     let checked = lingo::runtime::check_answer(&line, &schema);
     assert!(!checked.result.is_ok());
@@ -333,17 +274,9 @@ fn a_one_line_file_of_bad_arguments_renders_briefly() {
 
 #[test]
 fn answers_with_many_blocks_extract_in_linear_time() {
-    // 0.9 MB, 1,300 blocks, all relevant and different: quadratic (3.3 s).
-    let mut answer = String::new();
-    for i in 0..1300 {
-        answer.push_str(&format!("Try {i}:\n```rhai\nfn controller(gripper_position) {{ [{i}.0, 0.0, 0.0] }}\n// {}\n```\n", "x".repeat(650)));
-    }
+    let (answer, schema) = harness::generated("many-blocks");
     assert!(answer.len() > 900_000);
-    let codes = codes_within_a_second(
-        "many blocks",
-        answer,
-        lingo::envs::schema("panda-reach").unwrap(),
-    );
+    let codes = codes_within_a_second("many blocks", answer, schema);
     assert_eq!(codes, [Code::ConflictingPrograms]);
 }
 

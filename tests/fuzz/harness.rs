@@ -802,6 +802,88 @@ pub fn seed_files() -> Vec<(String, String)> {
     out
 }
 
+/// The hostile inputs too large to keep as files, made here: each broke
+/// a promise once (the comment says how). Named, with their schema.
+pub fn generated_hostile() -> Vec<(&'static str, &'static str, String)> {
+    let mut out = Vec::new();
+    // 20 helpers of 16 parameters, each calling the previous twice with
+    // one argument turned from int to float: 2^20 typings uncapped (at 16:
+    // 3.8 s, 370 MB; at 20, 6.9 GB).
+    let params: Vec<String> = (0..16).map(|i| format!("p{i}")).collect();
+    let mut src = format!("fn h0({}) {{ p0 }}\n", params.join(", "));
+    for k in 1..20 {
+        let (mut a, mut b) = (params.clone(), params.clone());
+        a[k % 16] = "1".into();
+        b[k % 16] = "1.0".into();
+        src.push_str(&format!(
+            "fn h{k}({}) {{ h{}({}) + h{}({}) }}\n",
+            params.join(", "),
+            k - 1,
+            a.join(", "),
+            k - 1,
+            b.join(", ")
+        ));
+    }
+    let args = vec!["0.0"; 16].join(", ");
+    src.push_str(&format!(
+        "fn controller(gripper_position) {{ let s = h19({args}); [s, 0.0, 0.0] }}\n"
+    ));
+    out.push(("helper-chain", "panda-reach", src));
+    // 26 levels of reward helpers each calling the previous twice: the
+    // plan count was recomputed without memo (15 s).
+    let mut src = String::from("fn h0() { execute_plan(1); }\n");
+    for k in 1..26 {
+        src.push_str(&format!("fn h{k}() {{ h{}(); h{}(); }}\n", k - 1, k - 1));
+    }
+    src.push_str("reset_reward();\nh25();\n");
+    out.push(("plan-chain", "quadruped-reward", src));
+    // Hundreds of locals and thousands of unknown references (each once
+    // searched every visible name: minutes).
+    let mut src = String::from("fn controller(gripper_position) {\n");
+    for i in 0..400 {
+        src.push_str(&format!("let local_{i} = 1.0;\n"));
+    }
+    src.push_str("let r = 0.0;\n");
+    for i in 0..2000 {
+        src.push_str(&format!("r = unknown_{i} + other_{i};\n"));
+    }
+    src.push_str("gripper_position }\n");
+    out.push(("unknown-names", "panda-reach", src));
+    // Thousands of locals: Rhai's parser looks names up in quadratic time.
+    let many: String = (0..3000).map(|i| format!("let l{i} = 1.0;\n")).collect();
+    out.push((
+        "many-locals",
+        "panda-reach",
+        format!("fn controller(gripper_position) {{\n{many}gripper_position }}\n"),
+    ));
+    // 40 KB on one line, every call wrong: each snippet reprinted the line
+    // (481 MB of output in 26 s).
+    let line: String = (0..1500)
+        .map(|_| "set_l2_distance_reward(1, 2); ")
+        .collect();
+    out.push(("one-line-bad-arguments", "manipulator-reward", line));
+    // 0.9 MB, 1,300 blocks, all relevant and different: extraction was
+    // quadratic (3.3 s).
+    let mut answer = String::new();
+    for i in 0..1300 {
+        answer.push_str(&format!(
+            "Try {i}:\n```rhai\nfn controller(gripper_position) {{ [{i}.0, 0.0, 0.0] }}\n// {}\n```\n",
+            "x".repeat(650)
+        ));
+    }
+    out.push(("many-blocks", "panda-reach", answer));
+    out
+}
+
+/// One of [`generated_hostile`] by name.
+pub fn generated(name: &str) -> (String, Schema) {
+    let (_, schema, text) = generated_hostile()
+        .into_iter()
+        .find(|(n, ..)| *n == name)
+        .unwrap_or_else(|| panic!("no generated input {name}"));
+    (text, lingo::envs::schema(schema).expect("bundled"))
+}
+
 /// Look a schema up by name among [`schemas`] and the bundled ones.
 pub fn schema_named<'s>(all: &'s [Schema], name: &str) -> Option<&'s Schema> {
     all.iter().find(|s| s.name == name)
