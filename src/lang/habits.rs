@@ -23,7 +23,11 @@ const CONTINUATIONS: [&str; 4] = ["else", "and", "or", "in"];
 /// Every Python habit in `text`, each with a machine-applicable fix where
 /// the repair is mechanical.
 pub fn lint(text: &str) -> Vec<Diagnostic> {
-    let all = lex(text);
+    lint_tokens(text, &lex(text))
+}
+
+/// [`lint`] on `text` already split into tokens.
+pub(crate) fn lint_tokens(text: &str, all: &[Token]) -> Vec<Diagnostic> {
     let code: Vec<Token> = all
         .iter()
         .copied()

@@ -118,8 +118,9 @@ pub fn check_source(text: &str, schema: &Schema) -> CheckResult {
     // Rhai's parser looks each name up by walking every variable declared
     // before it: quadratic, 0.75 s for 9,000 `let`s. Real programs declare
     // a few dozen.
-    if let Some(t) = lexer::lex(text)
-        .into_iter()
+    let tokens = lexer::lex(text);
+    if let Some(t) = tokens
+        .iter()
         .filter(|t| {
             t.kind == lexer::TokKind::Ident && matches!(&text[t.span.range()], "let" | "const")
         })
@@ -137,7 +138,7 @@ pub fn check_source(text: &str, schema: &Schema) -> CheckResult {
             ),
         );
     }
-    let lints = habits::lint(text);
+    let lints = habits::lint_tokens(text, &tokens);
     let src = SourceText::new(text);
     let engine = parser_engine();
     let ast = match engine.compile(text) {
