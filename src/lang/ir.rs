@@ -551,25 +551,38 @@ pub fn visit_exprs(b: &Block, f: &mut dyn FnMut(&TExpr)) {
 
 /// Call `f` on `e` and every expression inside it, depth first.
 pub fn visit_expr(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
+    visit(e, f, true);
+}
+
+/// Call `f` on `e` and the expressions inside it, but not inside the
+/// blocks of its `if`s and block expressions (an `if`'s condition is
+/// visited).
+pub fn visit_expr_shallow(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
+    visit(e, f, false);
+}
+
+fn visit(e: &TExpr, f: &mut dyn FnMut(&TExpr), into_blocks: bool) {
     f(e);
     match &e.kind {
         Expr::VecLit(items)
         | Expr::Builtin(_, items)
         | Expr::Schema(_, items)
-        | Expr::Call(_, items) => items.iter().for_each(|x| visit_expr(x, f)),
+        | Expr::Call(_, items) => items.iter().for_each(|x| visit(x, f, into_blocks)),
         Expr::ToFloat(x) | Expr::Neg(x) | Expr::Not(x) | Expr::Swizzle { base: x, .. } => {
-            visit_expr(x, f)
+            visit(x, f, into_blocks)
         }
         Expr::Binary(_, a, b) | Expr::And(a, b) | Expr::Or(a, b) | Expr::Index(a, b) => {
-            visit_expr(a, f);
-            visit_expr(b, f);
+            visit(a, f, into_blocks);
+            visit(b, f, into_blocks);
         }
         Expr::If(c, t, e2) => {
-            visit_expr(c, f);
-            visit_exprs(t, f);
-            visit_exprs(e2, f);
+            visit(c, f, into_blocks);
+            if into_blocks {
+                visit_exprs(t, f);
+                visit_exprs(e2, f);
+            }
         }
-        Expr::Block(b) => visit_exprs(b, f),
+        Expr::Block(b) if into_blocks => visit_exprs(b, f),
         _ => {}
     }
 }

@@ -19,7 +19,7 @@
 //! same way (`Compiler::defer_reads`), again only where this analysis
 //! finds an assignment inside a value.
 
-use crate::lang::ir::{visit_expr, Block, Expr, Place, Program, Stmt, TExpr};
+use crate::lang::ir::{visit_expr, visit_expr_shallow, Block, Expr, Place, Program, Stmt, TExpr};
 
 /// Whether any function of `p` has a jump that can leave a value.
 pub(super) fn program_has_value_jumps(p: &Program) -> bool {
@@ -41,7 +41,7 @@ fn block_has_value_jumps(b: &Block) -> bool {
 /// statements handle) has a jump that leaves it.
 pub(super) fn value_may_jump(e: &TExpr) -> bool {
     let mut found = false;
-    visit_shallow(e, &mut |x| match &x.kind {
+    visit_expr_shallow(e, &mut |x| match &x.kind {
         Expr::If(_, t, f) => found |= escapes(t, false) || escapes(f, false),
         Expr::Block(b) => found |= escapes(b, false),
         _ => {}
@@ -75,27 +75,6 @@ fn nested(e: &TExpr, in_loop: bool) -> bool {
         }
     });
     hit
-}
-
-/// Visit `e` and the expressions inside it, but not into the blocks of
-/// `if`s and block expressions.
-fn visit_shallow<'e>(e: &'e TExpr, f: &mut dyn FnMut(&'e TExpr)) {
-    f(e);
-    match &e.kind {
-        Expr::VecLit(items)
-        | Expr::Builtin(_, items)
-        | Expr::Schema(_, items)
-        | Expr::Call(_, items) => items.iter().for_each(|x| visit_shallow(x, f)),
-        Expr::ToFloat(x) | Expr::Neg(x) | Expr::Not(x) | Expr::Swizzle { base: x, .. } => {
-            visit_shallow(x, f)
-        }
-        Expr::Binary(_, a, b) | Expr::And(a, b) | Expr::Or(a, b) | Expr::Index(a, b) => {
-            visit_shallow(a, f);
-            visit_shallow(b, f);
-        }
-        Expr::If(c, _, _) => visit_shallow(c, f),
-        _ => {}
-    }
 }
 
 /// Whether any `if` or block used as a value in `p` assigns a variable.
