@@ -446,3 +446,20 @@ fn the_second_wall_counts_what_the_bound_counts() {
         c.program().op_bound
     );
 }
+
+#[test]
+fn reward_api_calls_used_as_values_are_diagnosed() {
+    // Found by the fuzzer: `lingo fix` turned a typo into `execute_plan`
+    // inside an argument, which lingo dropped and Rhai ran.
+    let schema = lingo::envs::schema("quadruped-reward").unwrap();
+    for src in [
+        "reset_reward();\nset_torso_targets(0, 0.0, 0.0, [0.0, 0.0], execute_plan(), 0.0, ());\nexecute_plan(2);",
+        "let x = reset_reward();\nexecute_plan(2);",
+    ] {
+        let codes = codes_within_a_second("api call as value", src.to_string(), schema.clone());
+        assert!(codes.contains(&Code::ApiCallAsValue), "{src}: {codes:?}");
+    }
+    // As statements, inside value blocks too, they are fine.
+    let ok = "let y = { execute_plan(1); 2.0 };\nset_torso_targets(y * 0.1, 0.0, 0.0, [0.0, 0.0], (), 0.0, ());\nexecute_plan(2);";
+    assert!(lingo::lang::check_source(ok, &schema).is_ok());
+}

@@ -146,6 +146,8 @@ codes! {
     BadPlanDuration = "E0231", "non-positive plan duration";
     /// Arguments that must not both be set (or unset).
     ArgumentConstraint = "E0232", "argument constraint";
+    /// A setter, reset or plan call used as a value.
+    ApiCallAsValue = "E0234", "reward-API call used as a value";
     /// More plans, or more planned time, than the schema allows.
     PlanLimit = "E0233", "too many plans or too long a plan";
     /// The static operation bound exceeds the budget.

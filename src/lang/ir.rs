@@ -530,7 +530,7 @@ pub fn trip_count(start: i64, end: i64, inclusive: bool) -> u64 {
 }
 
 /// Call `f` on every expression in a block, depth first.
-pub fn visit_exprs(b: &Block, f: &mut dyn FnMut(&TExpr)) {
+pub fn visit_exprs<'e>(b: &'e Block, f: &mut dyn FnMut(&'e TExpr)) {
     for s in &b.stmts {
         match s {
             Stmt::Let(_, e) | Stmt::Expr(e) | Stmt::Return(e) => visit_expr(e, f),
@@ -550,18 +550,18 @@ pub fn visit_exprs(b: &Block, f: &mut dyn FnMut(&TExpr)) {
 }
 
 /// Call `f` on `e` and every expression inside it, depth first.
-pub fn visit_expr(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
+pub fn visit_expr<'e>(e: &'e TExpr, f: &mut dyn FnMut(&'e TExpr)) {
     visit(e, f, true);
 }
 
 /// Call `f` on `e` and the expressions inside it, but not inside the
 /// blocks of its `if`s and block expressions (an `if`'s condition is
 /// visited).
-pub fn visit_expr_shallow(e: &TExpr, f: &mut dyn FnMut(&TExpr)) {
+pub fn visit_expr_shallow<'e>(e: &'e TExpr, f: &mut dyn FnMut(&'e TExpr)) {
     visit(e, f, false);
 }
 
-fn visit(e: &TExpr, f: &mut dyn FnMut(&TExpr), into_blocks: bool) {
+fn visit<'e>(e: &'e TExpr, f: &mut dyn FnMut(&'e TExpr), into_blocks: bool) {
     f(e);
     match &e.kind {
         Expr::VecLit(items)

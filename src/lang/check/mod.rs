@@ -6,6 +6,7 @@
 //! parameters are typed by the schema. Every diagnostic carries a span and,
 //! where the repair is mechanical, a fix.
 
+mod api_calls;
 mod call;
 mod expr;
 mod stmt;
@@ -197,6 +198,9 @@ pub(crate) fn check(
     };
     program.op_bound = super::bound::operation_bound(&program);
     let mut diags = checker.diags;
+    for f in &program.functions {
+        api_calls::check_function(f, schema, &mut diags);
+    }
     // A closure is reported both as a function pointer and as an anonymous
     // function; one error per line says it.
     let mut closure_lines = HashSet::new();
