@@ -171,6 +171,7 @@ fn variable_operands_are_read_when_the_operator_runs() {
         "fn controller(gripper_position) { let a = 1.0; let b = max(a, { a = 20.0; 10.0 }); let c = a < { a = -1.0; 0.0 }; [b, if c { 1.0 } else { 0.0 }, a, 0.0] }",
         "fn controller(gripper_position) { let v = [1.0, 1.0, 1.0]; let w = v + { v = [5.0, 5.0, 5.0]; [1.0, 1.0, 1.0] }; let x = v.x + { v.x = 7.0; 1.0 }; [w.x, x, v.x, 0.0] }",
         "fn controller(gripper_position) { let k = 1; let j = k * { k = 3; 2 }; let v = [1.0, 1.0, 1.0]; let w = [v.x, { v.x = 5.0; 1.0 }, v.x]; [j * 1.0, w.x, w.z, 0.0] }",
+        "fn controller(gripper_position) { let k = 1; let a = k + { k = 5; 0.5 }; let b = max(k, { k = 7; 0.5 }); [a, b, 0.0, 0.0] }",
     ] {
         let mut c = Controller::compile(src, &schema).unwrap();
         let mut inputs = c.inputs();

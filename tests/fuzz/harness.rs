@@ -521,9 +521,14 @@ impl Gen<'_> {
         match kind {
             Kind::Float => {
                 if leaf {
-                    return match self.rng.random_range(0..4) {
+                    return match self.rng.random_range(0..5) {
                         0 if !self.floats.is_empty() => {
                             self.floats[self.rng.random_range(0..self.floats.len())].clone()
+                        }
+                        // An int where a float is wanted: the checker
+                        // coerces it, Rhai passes the variable itself.
+                        4 if !self.ints.is_empty() => {
+                            self.ints[self.rng.random_range(0..self.ints.len())].clone()
                         }
                         1 if !self.vecs.is_empty() => {
                             let v = self.vecs[self.rng.random_range(0..self.vecs.len())].clone();

@@ -289,24 +289,24 @@ impl<'p> Compiler<'p> {
             Expr::Builtin(_, xs) | Expr::Call(_, xs) | Expr::Schema(_, xs) => xs.iter().collect(),
             _ => return Ok(None),
         };
+        // A variable read, also behind the int-to-float coercion the
+        // checker adds (`k + 0.5` passes `k` itself in Rhai).
+        let variable = |a: &TExpr| match &a.kind {
+            Expr::Local(_) => true,
+            Expr::ToFloat(x) => matches!(x.kind, Expr::Local(_)),
+            _ => false,
+        };
         let plain = |a: &TExpr| {
-            matches!(
-                a.kind,
-                Expr::Local(_)
-                    | Expr::Float(_)
-                    | Expr::Int(_)
-                    | Expr::Bool(_)
-                    | Expr::Unit
-                    | Expr::Name { .. }
-            )
+            variable(a)
+                || matches!(
+                    a.kind,
+                    Expr::Float(_) | Expr::Int(_) | Expr::Bool(_) | Expr::Unit | Expr::Name { .. }
+                )
         };
         let Some(last) = args.iter().rposition(|a| super::effects::value_assigns(a)) else {
             return Ok(None);
         };
-        if !args[..last]
-            .iter()
-            .any(|a| matches!(a.kind, Expr::Local(_)) || !plain(a))
-        {
+        if !args[..last].iter().any(|a| variable(a) || !plain(a)) {
             return Ok(None);
         }
         let mut setup = Vec::new();
