@@ -463,3 +463,25 @@ fn reward_api_calls_used_as_values_are_diagnosed() {
     let ok = "let y = { execute_plan(1); 2.0 };\nset_torso_targets(y * 0.1, 0.0, 0.0, [0.0, 0.0], (), 0.0, ());\nexecute_plan(2);";
     assert!(lingo::lang::check_source(ok, &schema).is_ok());
 }
+
+#[test]
+fn an_int_and_a_float_where_one_type_is_needed_are_diagnosed() {
+    // Found by the fuzzer: lingo made `if c { i } else { x }` a float, Rhai
+    // kept `i` an int on its path, so `abs(i64::MIN)` overflowed there
+    // only; with ordinary values `x / 2` differs the same way.
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    let src = "fn controller(gripper_position) { let x = if gripper_position.x > 0.0 { 1 } else { 0.5 }; [x, 0.0, 0.0] }";
+    let checked = lingo::lang::check_source(src, &schema);
+    assert_eq!(checked.error_codes(), [Code::TypeMismatch]);
+    let (fixed, n) = lingo::lang::fix::fix_all(src, &schema, 4);
+    assert_eq!(n, 1);
+    assert!(
+        fixed.contains("{ 1.0 }") && lingo::lang::check_source(&fixed, &schema).is_ok(),
+        "{fixed}"
+    );
+    let ret = "fn h(x) { if x > 0.0 { return 1; } 0.5 }\nfn controller(gripper_position) { [h(gripper_position.x), 0.0, 0.0] }";
+    assert_eq!(
+        lingo::lang::check_source(ret, &schema).error_codes(),
+        [Code::TypeMismatch]
+    );
+}

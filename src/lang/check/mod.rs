@@ -793,15 +793,17 @@ impl<'a> Checker<'a> {
                 Some(r) => match unify(r, ty) {
                     Some(u) => Some(u),
                     None => {
-                        self.error(
-                            Diagnostic::error(
-                                Code::TypeMismatch,
-                                span,
-                                format!("`{}` returns `{r}` elsewhere but `{ty}` here", cx.name),
-                            )
-                            .with_label(format!("this is `{ty}`"))
-                            .with_help("every path through a function must return the same type"),
-                        );
+                        let mut d = Diagnostic::error(
+                            Code::TypeMismatch,
+                            span,
+                            format!("`{}` returns `{r}` elsewhere but `{ty}` here", cx.name),
+                        )
+                        .with_label(format!("this is `{ty}`"))
+                        .with_help("every path through a function must return the same type");
+                        if matches!((r, ty), (Ty::Int, Ty::Float) | (Ty::Float, Ty::Int)) {
+                            d = int_float_help(d, None, self.src);
+                        }
+                        self.error(d);
                         Some(Ty::Error)
                     }
                 },
@@ -839,14 +841,45 @@ fn unsafe_extend<'a>(stmt: &&rhai::Stmt) -> &'a rhai::Stmt {
     unsafe { &*(*stmt as *const rhai::Stmt) }
 }
 
-/// The common type of two branches or returns.
+/// The common type of two branches or returns. An `int` and a `float`
+/// have none: Rhai keeps each value's own type, so an `if` yielding `1` on
+/// one path and `0.5` on the other is an int on the first, and `x / 2` or
+/// an overflow then differ from the float lingo would make of it (the
+/// fuzzer found it).
 pub(crate) fn unify(a: Ty, b: Ty) -> Option<Ty> {
     match (a, b) {
         _ if a == b => Some(a),
         (Ty::Error, t) | (t, Ty::Error) => Some(t),
-        (Ty::Int, Ty::Float) | (Ty::Float, Ty::Int) => Some(Ty::Float),
         _ => None,
     }
+}
+
+/// The help for an `int` meeting a `float` where one type is needed, and
+/// a fix when the int is a literal.
+pub(crate) fn int_float_help(
+    mut d: Diagnostic,
+    int_side: Option<&TExpr>,
+    src: &SourceText,
+) -> Diagnostic {
+    d = d.with_help(
+        "Rhai would keep the int an int on that path (so `/` and overflow differ); write it as a float",
+    );
+    if let Some(TExpr {
+        kind: super::ir::Expr::Int(_),
+        span,
+        ..
+    }) = int_side
+    {
+        let literal = src.slice(*span).to_string();
+        if literal.chars().all(|c| c.is_ascii_digit() || c == '-') {
+            d = d.with_fix(
+                format!("write `{literal}.0`"),
+                *span,
+                format!("{literal}.0"),
+            );
+        }
+    }
+    d
 }
 
 /// The candidate nearest to `name`, if near enough to be a likely typo.

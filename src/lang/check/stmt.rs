@@ -97,7 +97,7 @@ impl<'a> Checker<'a> {
                         .with_label("`if` without `else` used as a value")
                         .with_help("add an `else` branch with a value of the same type")
                     } else {
-                        Diagnostic::error(
+                        let d = Diagnostic::error(
                             Code::TypeMismatch,
                             span,
                             format!(
@@ -105,7 +105,16 @@ impl<'a> Checker<'a> {
                                 then.ty, els.ty
                             ),
                         )
-                        .with_label("branches disagree")
+                        .with_label("branches disagree");
+                        match (then.ty, els.ty) {
+                            (Ty::Int, Ty::Float) => {
+                                super::int_float_help(d, then.block.tail.as_ref(), self.src)
+                            }
+                            (Ty::Float, Ty::Int) => {
+                                super::int_float_help(d, els.block.tail.as_ref(), self.src)
+                            }
+                            _ => d,
+                        }
                     };
                     self.error(d);
                     Ty::Error
