@@ -485,3 +485,22 @@ fn an_int_and_a_float_where_one_type_is_needed_are_diagnosed() {
         [Code::TypeMismatch]
     );
 }
+
+#[test]
+fn an_int_stored_in_a_float_and_vector_add_assign_mean_what_rhai_means() {
+    // Found by the fuzzer: `f = i;` on a float `f` made it an int in Rhai
+    // only; `v += 1` appended to the array in Rhai's built-in operator.
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    let src = "fn controller(gripper_position) { let f = 0.5; f = 3; [f, 0.0, 0.0] }";
+    assert_eq!(
+        lingo::lang::check_source(src, &schema).error_codes(),
+        [Code::TypeMismatch]
+    );
+    let (fixed, _) = lingo::lang::fix::fix_all(src, &schema, 4);
+    assert!(fixed.contains("f = 3.0;"), "{fixed}");
+    for ok in [
+        "fn controller(gripper_position) { let f = 0.5; f += 3; let d = gripper_position; d += 1; d += [0.5, 0.5, 0.5]; [f, d.x, d.z] }",
+    ] {
+        same_as_rhai(ok, &schema, &[("gripper_position", &[0.1, 0.2, 0.3])]);
+    }
+}

@@ -262,6 +262,25 @@ fn register_builtins(engine: &mut Engine) {
         )*};
     }
     vector_ops!("+" => |x, y| x + y, "-" => |x, y| x - y, "*" => |x, y| x * y, "/" => |x, y| x / y);
+    // `v += w` adds element-wise in lingo. Rhai's built-in `+=` on an
+    // array appends (`[1.0, 2.0] += 1` has three elements); with fast
+    // operators off these take precedence, as the fuzzer showed they must.
+    fn add_assign(a: &mut Array, sum: Res) -> Result<(), Box<EvalAltResult>> {
+        *a = sum?.cast::<Array>();
+        Ok(())
+    }
+    engine.register_fn("+=", |a: &mut Array, b: Array| {
+        let sum = zip(a, &b, |x, y| x + y);
+        add_assign(a, sum)
+    });
+    engine.register_fn("+=", |a: &mut Array, s: f64| {
+        let sum = with(a, s, |x, y| x + y, false);
+        add_assign(a, sum)
+    });
+    engine.register_fn("+=", |a: &mut Array, s: i64| {
+        let sum = with(a, s as f64, |x, y| x + y, false);
+        add_assign(a, sum)
+    });
     engine.register_fn("-", |a: Array| -> Res {
         Ok(arr(floats(&a)?.into_iter().map(|x| -x)))
     });

@@ -410,11 +410,20 @@ impl<'a> Checker<'a> {
             self.error(d);
             return;
         }
-        let value = if bin.is_none() && place_ty == Ty::Float {
-            to_float(value)
-        } else {
-            value
-        };
+        // `x = 1` on a float `x`: Rhai would make `x` an int from here on
+        // (so `x / 2` and overflow differ); `x += 1` stays a float there.
+        if bin.is_none() && place_ty == Ty::Float && value.ty == Ty::Int {
+            let name = cx.locals[place.local().0 as usize].name.clone();
+            let d = Diagnostic::error(
+                Code::TypeMismatch,
+                value.span,
+                format!("`{name}` holds a float, but this assigns an `int`"),
+            )
+            .with_label("`int` here")
+            .with_secondary(place_span, "`float`");
+            self.error(super::int_float_help(d, Some(&value), self.src));
+            return;
+        }
         out.push(Stmt::Assign(place, bin, value));
     }
 
