@@ -498,9 +498,6 @@ fn an_int_stored_in_a_float_and_vector_add_assign_mean_what_rhai_means() {
     );
     let (fixed, _) = lingo::lang::fix::fix_all(src, &schema, 4);
     assert!(fixed.contains("f = 3.0;"), "{fixed}");
-    for ok in [
-        "fn controller(gripper_position) { let f = 0.5; f += 3; let d = gripper_position; d += 1; d += [0.5, 0.5, 0.5]; [f, d.x, d.z] }",
-    ] {
-        same_as_rhai(ok, &schema, &[("gripper_position", &[0.1, 0.2, 0.3])]);
-    }
+    let ok = "fn controller(gripper_position) { let f = 0.5; f += 3; let d = gripper_position; d += 1; d += [0.5, 0.5, 0.5]; [f, d.x, d.z] }";
+    same_as_rhai(ok, &schema, &[("gripper_position", &[0.1, 0.2, 0.3])]);
 }
