@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{corpus, program_of, schema_of};
+use common::{corpus, program_of, same_as_rhai, schema_of};
 use lingo::lang::schema::{Schema, ValueType};
 use lingo::runtime::reference::{run_reward, ReferenceController};
 use lingo::runtime::{Controller, Inputs, RewardProgram};
@@ -147,16 +147,7 @@ fn float_comparisons_are_ieee_in_both_paths() {
         let c = if !(big >= -0.3) { 1.0 } else { -(2.0) };
         [a, b, c]
     }";
-    let mut c = Controller::compile(src, &schema).unwrap();
-    let inputs = c.inputs();
-    let mut out = [0.0; 3];
-    c.act(&inputs, &mut out).unwrap();
-    assert_eq!(out, [1.0, 0.0, -2.0]);
-    let r = ReferenceController::new(src, &schema)
-        .unwrap()
-        .call(&inputs)
-        .unwrap();
-    assert_eq!(r, out.to_vec());
+    assert_eq!(same_as_rhai(src, &schema, &[]), [1.0, 0.0, -2.0]);
 }
 
 /// Rhai passes a variable operand by reference and reads it when the
@@ -173,12 +164,6 @@ fn variable_operands_are_read_when_the_operator_runs() {
         "fn controller(gripper_position) { let k = 1; let j = k * { k = 3; 2 }; let v = [1.0, 1.0, 1.0]; let w = [v.x, { v.x = 5.0; 1.0 }, v.x]; [j * 1.0, w.x, w.z, 0.0] }",
         "fn controller(gripper_position) { let k = 1; let a = k + { k = 5; 0.5 }; let b = max(k, { k = 7; 0.5 }); [a, b, 0.0, 0.0] }",
     ] {
-        let mut c = Controller::compile(src, &schema).unwrap();
-        let mut inputs = c.inputs();
-        inputs.set_scalar("gripper_finger_distance", 0.04).unwrap();
-        let mut out = [0.0; 4];
-        c.act(&inputs, &mut out).unwrap();
-        let r = ReferenceController::new(src, &schema).unwrap().call(&inputs).unwrap();
-        assert_eq!(out.to_vec(), r, "{src}");
+        same_as_rhai(src, &schema, &[("gripper_finger_distance", &[0.04])]);
     }
 }

@@ -4,8 +4,11 @@
 //! takes milliseconds, so the one-second bound is a liveness check, not a
 //! speed measurement.
 
+mod common;
 #[path = "fuzz/harness.rs"]
 mod harness;
+
+use common::same_as_rhai;
 
 use std::sync::mpsc;
 use std::time::Duration;
@@ -312,32 +315,6 @@ fn unchanged_terms_are_shared_between_plans() {
         &spec.plans[0].terms,
         &spec.plans[1].terms
     ));
-}
-
-/// Run `src` compiled and on Rhai's evaluator with `inputs` set by name;
-/// both must give the same action.
-fn same_as_rhai(
-    src: &str,
-    schema: &lingo::lang::schema::Schema,
-    inputs: &[(&str, &[f64])],
-) -> Vec<f64> {
-    let mut c = Controller::compile(src, schema).unwrap_or_else(|e| panic!("{src}: {e}"));
-    let mut i = c.inputs();
-    for (name, v) in inputs {
-        if v.len() == 1 {
-            i.set_scalar(name, v[0]).unwrap();
-        } else {
-            i.set(name, v).unwrap();
-        }
-    }
-    let mut out = vec![0.0; c.output_width()];
-    c.act(&i, &mut out).unwrap();
-    let rhai = lingo::runtime::reference::ReferenceController::new(src, schema)
-        .unwrap()
-        .call(&i)
-        .unwrap();
-    assert_eq!(out, rhai, "{src}");
-    out
 }
 
 #[test]

@@ -42,3 +42,30 @@ pub fn corpus(dir: &str) -> Vec<std::path::PathBuf> {
     files.sort();
     files
 }
+
+/// Run `src` compiled and on Rhai's evaluator with `inputs` set by name;
+/// both must give the same action.
+pub fn same_as_rhai(
+    src: &str,
+    schema: &lingo::lang::schema::Schema,
+    inputs: &[(&str, &[f64])],
+) -> Vec<f64> {
+    let mut c =
+        lingo::runtime::Controller::compile(src, schema).unwrap_or_else(|e| panic!("{src}: {e}"));
+    let mut i = c.inputs();
+    for (name, v) in inputs {
+        if v.len() == 1 {
+            i.set_scalar(name, v[0]).unwrap();
+        } else {
+            i.set(name, v).unwrap();
+        }
+    }
+    let mut out = vec![0.0; c.output_width()];
+    c.act(&i, &mut out).unwrap();
+    let rhai = lingo::runtime::reference::ReferenceController::new(src, schema)
+        .unwrap()
+        .call(&i)
+        .unwrap();
+    assert_eq!(out, rhai, "{src}");
+    out
+}
