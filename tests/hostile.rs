@@ -478,3 +478,32 @@ fn an_int_stored_in_a_float_and_vector_add_assign_mean_what_rhai_means() {
     let ok = "fn controller(gripper_position) { let f = 0.5; f += 3; let d = gripper_position; d += 1; d += [0.5, 0.5, 0.5]; [f, d.x, d.z] }";
     same_as_rhai(ok, &schema, &[("gripper_position", &[0.1, 0.2, 0.3])]);
 }
+
+#[test]
+fn stored_vectors_with_int_components_are_diagnosed() {
+    // Rhai keeps the ints of a stored array, so `v[0] / 2` was 0 there and
+    // 0.5 in lingo.
+    let schema = lingo::envs::schema("panda-reach").unwrap();
+    for src in [
+        "fn controller(gripper_position) { let v = [1, 2, 3]; let y = v[0] / 2; [y, 0.0, 0.0] }",
+        "fn controller(gripper_position) { let k = 2; let v = if k > 1 { [k, 0.0, 0.0] } else { gripper_position }; v }",
+        "fn h(v) { v.x / 2 }\nfn controller(gripper_position) { [h([1, 2, 3]), 0.0, 0.0] }",
+        "fn h() { [1, 0, 0] }\nfn controller(gripper_position) { h() }",
+    ] {
+        let codes = lingo::lang::check_source(src, &schema).error_codes();
+        assert_eq!(codes, [Code::TypeMismatch], "{src}");
+    }
+    let (fixed, _) = lingo::lang::fix::fix_all(
+        "fn controller(gripper_position) { let v = [1, 2, 3]; let y = v[0] / 2; [y, 0.0, 0.0] }",
+        &schema,
+        4,
+    );
+    assert!(fixed.contains("[1.0, 2.0, 3.0]"), "{fixed}");
+    // Used at once, int components mean the same in both.
+    for ok in [
+        "fn controller(gripper_position) { [1, 0, 0] }",
+        "fn controller(gripper_position) { let n = norm([1, 2, 2]); gripper_position * n + [0, 1, 0] }",
+    ] {
+        same_as_rhai(ok, &schema, &[("gripper_position", &[0.1, 0.2, 0.3])]);
+    }
+}

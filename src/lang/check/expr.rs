@@ -34,18 +34,22 @@ impl<'a> Checker<'a> {
                 if let Some(items) = d.read_lock::<rhai::Array>() {
                     let mut out = Vec::new();
                     for item in items.iter() {
-                        match item
-                            .as_float()
-                            .ok()
-                            .or_else(|| item.as_int().ok().map(|i| i as f64))
-                        {
-                            Some(x) => out.push(TExpr {
-                                kind: Expr::Float(x),
-                                ty: Ty::Float,
+                        // An int component stays marked as one: stored, it
+                        // would stay an int in Rhai (`int_vectors`).
+                        let x = match (item.as_float(), item.as_int()) {
+                            (Ok(x), _) => Expr::Float(x),
+                            (_, Ok(i)) => Expr::ToFloat(Box::new(TExpr {
+                                kind: Expr::Int(i),
+                                ty: Ty::Int,
                                 span,
-                            }),
-                            None => return self.unsupported(span, "this constant"),
-                        }
+                            })),
+                            _ => return self.unsupported(span, "this constant"),
+                        };
+                        out.push(TExpr {
+                            kind: x,
+                            ty: Ty::Float,
+                            span,
+                        });
                     }
                     let n = out.len() as u16;
                     return TExpr {

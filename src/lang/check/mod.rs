@@ -9,6 +9,7 @@
 mod api_calls;
 mod call;
 mod expr;
+mod int_vectors;
 mod stmt;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -198,8 +199,9 @@ pub(crate) fn check(
     };
     program.op_bound = super::bound::operation_bound(&program);
     let mut diags = checker.diags;
-    for f in &program.functions {
+    for (i, f) in program.functions.iter().enumerate() {
         api_calls::check_function(f, schema, &mut diags);
+        int_vectors::check_function(f, i == program.entry, src, &mut diags);
     }
     // A closure is reported both as a function pointer and as an anonymous
     // function; one error per line says it.

@@ -1121,12 +1121,13 @@ impl<'p> Compiler<'p> {
             Expr::VecLit(items) => {
                 let consts: Option<Vec<f64>> = items
                     .iter()
-                    .map(|x| {
-                        if let Expr::Float(c) = x.kind {
-                            Some(c)
-                        } else {
-                            None
-                        }
+                    .map(|x| match &x.kind {
+                        Expr::Float(c) => Some(*c),
+                        Expr::ToFloat(i) => match i.kind {
+                            Expr::Int(k) => Some(k as f64),
+                            _ => None,
+                        },
+                        _ => None,
                     })
                     .collect();
                 let dst = self.alloc_f(n);
