@@ -1,4 +1,4 @@
-//! Makes MuJoCo's shared library available: fetched from the `mujoco`
+//! With the `mujoco` feature on, makes MuJoCo's shared library available: fetched from the `mujoco`
 //! wheel into `third_party/mujoco/lib` when it is not there yet, and put on
 //! every binary's run-time search path (rpath), so `cargo run`, `cargo test`
 //! and `target/*/lingo` work with no manual step and no system install.
@@ -13,6 +13,10 @@ use std::process::Command;
 const VERSION: &str = "3.17.0";
 
 fn main() {
+    // Only the MuJoCo robots link MuJoCo: the language alone needs nothing.
+    if std::env::var_os("CARGO_FEATURE_MUJOCO").is_none() {
+        return;
+    }
     println!("cargo::rerun-if-changed=third_party/mujoco/fetch.py");
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     let lib_dir = match std::env::var("MUJOCO_DYNAMIC_LINK_DIR") {

@@ -11,18 +11,19 @@ use std::time::{Duration, Instant};
 
 use mujoco_rs::prelude::MjData;
 
-use lingo::mpc::run::run_programs;
+use lingo::envs::Robot;
+use lingo::mpc::run_programs;
 use lingo::mpc::sampling::PredictiveSampling;
-use lingo::mpc::{Planner, RobotKind};
+use lingo::mpc::{Planner, PlannerSettings};
 use lingo::runtime::RewardProgram;
 
-const PROGRAMS: [(RobotKind, &str); 2] = [
+const PROGRAMS: [(Robot, &str); 2] = [
     (
-        RobotKind::Quadruped,
+        Robot::Quadruped,
         "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], PI, ()); execute_plan(2);",
     ),
     (
-        RobotKind::Manipulator,
+        Robot::Manipulator,
         r#"reset_reward(); set_l2_distance_reward("palm", "apple"); execute_plan(2);"#,
     ),
 ];
@@ -39,7 +40,7 @@ fn main() {
         "robot", "mj_step/s (1t)", "reward share", "planner steps/s", "iter/s", "RTF", "ratio"
     );
     for (kind, source) in PROGRAMS {
-        let robot = kind.robot();
+        let robot = kind.simulation();
         let model = robot.load().expect("bundled model");
         let plans = RewardProgram::compile(source, &robot.schema())
             .expect("checks")
@@ -52,7 +53,7 @@ fn main() {
         // state holding the start controls.
         let mut data = MjData::new(&model);
         robot.reset(&model, &mut data, 0);
-        let u = robot.initial_controls(&model);
+        let u = robot.initial_controls(&model).expect("a start pose");
         data.ctrl_mut().copy_from_slice(&u);
         let (mut stepping, mut rewarding) = (Duration::ZERO, Duration::ZERO);
         let steps = 20_000;
@@ -71,7 +72,7 @@ fn main() {
 
         // The planner's physics throughput on the rollout module's workload
         // (bench/mujoco_rollout.py): iterations from the start state.
-        let settings = robot.planner_settings();
+        let settings = PlannerSettings::for_robot(kind);
         let mut start = MjData::new(&model);
         robot.reset(&model, &mut start, 0);
         // A fresh planner per iteration, so every batch is noise around the
@@ -92,8 +93,8 @@ fn main() {
         let planner = rollout_steps as f64 / elapsed.as_secs_f64();
 
         // The whole receding-horizon loop.
-        let (_, stats) = run_programs(robot.as_ref(), &plans, Some(seconds), &settings, 0, |_| {})
-            .expect("runs");
+        let (_, stats) =
+            run_programs(robot, &plans, Some(seconds), &settings, 0, |_| {}).expect("runs");
         let wall = stats.wall.as_secs_f64();
         println!(
             "{:12} {:>14.0} {:>13.1}% {:>16.0} {:>12.1} {:>10.2} {:>7.2}x",

@@ -5,19 +5,28 @@
 //! the interface of the robot they drive, compiled into native closures,
 //! and run at every step of a simulation.
 //!
-//! The crate is a stack of layers, each using only those below it:
+//! The crate is a stack of layers, each using only those below it
+//! (`tests/architecture.rs` keeps the rule):
 //!
 //! - [`lang`] — extraction, parsing, the type checker, diagnostics, the IR
 //!   and the closure compiler. Knows only schemas.
 //! - [`runtime`] — what a host embeds: compile against a schema, bind
 //!   inputs, call each step; the reference interpreter.
-//! - [`envs`] — robots and their schemas.
-//! - [`mpc`] — reward terms and predictive sampling on MuJoCo (Language
-//!   to Rewards).
-//! - [`rl`] — TD3 and RLingua: reinforcement learning guided by a
-//!   compiled lingo controller, on the Panda tasks.
-//! - [`llm`] — prompts, a Chat Completions client, recorded transcripts
-//!   and the repair loop that feeds diagnostics back to the model.
+//! - [`envs`] — robots: their schemas (always built), the Panda tasks on
+//!   rapier (feature `panda`) and the MuJoCo robots with their cost terms
+//!   and tasks (feature `mujoco`).
+//! - `mpc` (feature `mpc`) — planners over the MuJoCo robots (predictive
+//!   sampling, iLQG), their settings, the receding-horizon loop and video
+//!   (Language to Rewards).
+//! - `rl` (feature `rl`) — TD3 and RLingua: reinforcement learning guided
+//!   by a compiled lingo controller, on any env that implements its
+//!   traits.
+//! - `llm` (feature `llm`) — prompts, a Chat Completions client, recorded
+//!   transcripts and the repair loop that feeds diagnostics back to the
+//!   model.
+//!
+//! With `default-features = false` only `lang`, `runtime` and the schemas
+//! are built, on rhai, serde, toml and a diagnostics renderer.
 //!
 //! ```
 //! use lingo::runtime::Controller;
@@ -37,8 +46,12 @@
 
 pub mod envs;
 pub mod lang;
+#[cfg(feature = "llm")]
 pub mod llm;
+#[cfg(feature = "mpc")]
 pub mod mpc;
+#[cfg(feature = "rl")]
 pub mod rl;
+#[cfg(any(feature = "panda", feature = "mujoco"))]
 mod rng;
 pub mod runtime;

@@ -2,12 +2,14 @@
 //! named terms, the planner is deterministic per seed, and short versions
 //! of two tasks per robot meet their success checks.
 
-use lingo::mpc::run::run_programs;
-use lingo::mpc::{tasks, MpcError, PlannerSettings, RobotKind};
+use lingo::envs::mujoco::{tasks, MujocoError};
+use lingo::envs::Robot;
+use lingo::mpc::run_programs;
+use lingo::mpc::PlannerSettings;
 use lingo::runtime::{Plan, RewardProgram};
 
-fn plans(robot: RobotKind, source: &str) -> Vec<Plan> {
-    let schema = robot.robot().schema();
+fn plans(robot: Robot, source: &str) -> Vec<Plan> {
+    let schema = robot.simulation().schema();
     RewardProgram::compile(source, &schema)
         .unwrap()
         .run()
@@ -18,20 +20,20 @@ fn plans(robot: RobotKind, source: &str) -> Vec<Plan> {
 /// Fewer rollouts than the defaults, so the suite stays quick. The
 /// manipulator keeps its defaults: with twelve rollouts the faucet stops
 /// short of fully on.
-fn quick(robot: RobotKind) -> PlannerSettings {
-    let defaults = robot.robot().planner_settings();
+fn quick(robot: Robot) -> PlannerSettings {
+    let defaults = PlannerSettings::for_robot(robot);
     match robot {
-        RobotKind::Quadruped => defaults.with_toml("samples = 12").unwrap(),
-        RobotKind::Manipulator => defaults,
+        Robot::Quadruped => defaults.with_toml("samples = 12").unwrap(),
+        Robot::Manipulator => defaults,
     }
 }
 
 #[test]
 fn a_plan_becomes_named_terms_on_top_of_the_defaults() {
-    let q = RobotKind::Quadruped.robot();
+    let q = Robot::Quadruped.simulation();
     let model = q.load().unwrap();
     let p = plans(
-        RobotKind::Quadruped,
+        Robot::Quadruped,
         r#"reset_reward();
         set_torso_targets(0.3, (), 0.0, (), [0.5, 0.0], PI, ());
         set_feet_pos_parameters("front_right", 0.1, (), ());
@@ -74,10 +76,10 @@ fn a_plan_becomes_named_terms_on_top_of_the_defaults() {
 
 #[test]
 fn manipulator_terms_and_a_bad_name() {
-    let m = RobotKind::Manipulator.robot();
+    let m = Robot::Manipulator.simulation();
     let model = m.load().unwrap();
     let p = plans(
-        RobotKind::Manipulator,
+        Robot::Manipulator,
         r#"reset_reward();
         set_l2_distance_reward("palm", "drawer_handle");
         set_joint_fraction_reward("drawer", 1.0);
@@ -96,15 +98,15 @@ fn manipulator_terms_and_a_bad_name() {
         assert!(names.contains(&n), "{n} missing from {names:?}");
     }
     // a call the schema allows but this robot does not know is an error, not a panic
-    let q = RobotKind::Quadruped.robot();
+    let q = Robot::Quadruped.simulation();
     let qmodel = q.load().unwrap();
     let err = q.reward(&qmodel, &p[0]).unwrap_err();
-    assert!(matches!(err, MpcError::BadCall { .. }), "{err}");
+    assert!(matches!(err, MujocoError::BadCall { .. }), "{err}");
 }
 
 #[test]
 fn planner_settings_reject_nonsense() {
-    let s = PlannerSettings::quadruped();
+    let s = PlannerSettings::for_robot(Robot::Quadruped);
     assert!(s.with_toml("samples = 0").is_err());
     assert!(s.with_toml("horizon = -1.0").is_err());
     assert!(
@@ -117,13 +119,13 @@ fn planner_settings_reject_nonsense() {
 
 #[test]
 fn the_same_seed_gives_the_same_trajectory() {
-    let p = plans(RobotKind::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
-    let robot = RobotKind::Quadruped.robot();
+    let p = plans(Robot::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
+    let robot = Robot::Quadruped.simulation();
     let run = |threads: usize| {
-        let s = quick(RobotKind::Quadruped)
+        let s = quick(Robot::Quadruped)
             .with_toml(&format!("threads = {threads}"))
             .unwrap();
-        run_programs(robot.as_ref(), &p, None, &s, 7, |_| {})
+        run_programs(robot, &p, None, &s, 7, |_| {})
             .unwrap()
             .0
             .to_csv()
@@ -133,19 +135,12 @@ fn the_same_seed_gives_the_same_trajectory() {
     assert_eq!(one, run(2), "the thread count does not change the result");
 }
 
-fn solves(robot: RobotKind, task: &str, source: &str) {
+fn solves(robot: Robot, task: &str, source: &str) {
     let t = tasks::task(task).unwrap();
-    let r = robot.robot();
-    let (traj, stats) = run_programs(
-        r.as_ref(),
-        &plans(robot, source),
-        None,
-        &quick(robot),
-        1,
-        |_| {},
-    )
-    .unwrap();
-    let v = t.check(&traj);
+    let r = robot.simulation();
+    let (traj, stats) =
+        run_programs(r, &plans(robot, source), None, &quick(robot), 1, |_| {}).unwrap();
+    let v = t.check(&traj).unwrap();
     eprintln!(
         "{task}: {} ({:.1} s simulated, real-time factor {:.2})",
         v.measured,
@@ -158,12 +153,12 @@ fn solves(robot: RobotKind, task: &str, source: &str) {
 #[test]
 fn quadruped_faces_west_and_spins() {
     solves(
-        RobotKind::Quadruped,
+        Robot::Quadruped,
         "face-sunset",
         "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], PI, ()); execute_plan(2.5);",
     );
     solves(
-        RobotKind::Quadruped,
+        Robot::Quadruped,
         "spin-fast",
         "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 4.0); execute_plan(2);",
     );
@@ -172,12 +167,12 @@ fn quadruped_faces_west_and_spins() {
 #[test]
 fn manipulator_touches_the_apple_and_turns_the_faucet() {
     solves(
-        RobotKind::Manipulator,
+        Robot::Manipulator,
         "touch-apple",
         r#"reset_reward(); set_l2_distance_reward("palm", "apple"); execute_plan(2);"#,
     );
     solves(
-        RobotKind::Manipulator,
+        Robot::Manipulator,
         "turn-on-faucet",
         r#"reset_reward(); set_l2_distance_reward("palm", "faucet_handle"); execute_plan(1.5);
         set_l2_distance_reward("palm", "faucet_handle"); set_joint_fraction_reward("faucet", 1.0); execute_plan(3);"#,
@@ -194,7 +189,7 @@ fn every_task_has_a_checked_example_program() {
             t.example
         );
         let src = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-        let spec = RewardProgram::compile(&src, &t.robot.robot().schema())
+        let spec = RewardProgram::compile(&src, &t.robot.simulation().schema())
             .unwrap_or_else(|e| panic!("{path}: {e}"))
             .run()
             .unwrap();
@@ -205,17 +200,9 @@ fn every_task_has_a_checked_example_program() {
 #[test]
 fn frames_of_a_run_come_from_the_robot_camera() {
     use lingo::mpc::video::{self, VideoSettings};
-    let p = plans(RobotKind::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
-    let robot = RobotKind::Quadruped.robot();
-    let (traj, _) = run_programs(
-        robot.as_ref(),
-        &p,
-        None,
-        &quick(RobotKind::Quadruped),
-        0,
-        |_| {},
-    )
-    .unwrap();
+    let p = plans(Robot::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
+    let robot = Robot::Quadruped.simulation();
+    let (traj, _) = run_programs(robot, &p, None, &quick(Robot::Quadruped), 0, |_| {}).unwrap();
     let picks = video::evenly_spaced(&traj, 3);
     let last = traj.rows.len() - 1;
     assert!(
@@ -228,7 +215,7 @@ fn frames_of_a_run_come_from_the_robot_camera() {
         width: 160,
         height: 120,
     };
-    let frames = video::render(robot.as_ref(), &traj, &picks, size).unwrap();
+    let frames = video::render(robot, &traj, &picks, size).unwrap();
     assert_eq!(frames.pixels.len(), 3);
     for f in &frames.pixels {
         assert_eq!(f.len(), 160 * 120 * 3);
@@ -255,14 +242,14 @@ fn frames_of_a_run_come_from_the_robot_camera() {
         width: 4000,
         height: 3000,
     };
-    let err = video::render(robot.as_ref(), &traj, &picks, too_big).unwrap_err();
+    let err = video::render(robot, &traj, &picks, too_big).unwrap_err();
     assert!(err.to_string().contains("offscreen buffer"), "{err}");
 }
 
 #[test]
 fn the_planner_can_move_every_actuator_of_both_robots() {
-    for kind in [RobotKind::Quadruped, RobotKind::Manipulator] {
-        let model = kind.robot().load().unwrap();
+    for kind in [Robot::Quadruped, Robot::Manipulator] {
+        let model = kind.simulation().load().unwrap();
         for [lo, hi] in model.actuator_ctrlrange() {
             assert!(hi > lo, "{kind:?}: an actuator without a control range");
         }
@@ -278,7 +265,7 @@ fn an_actuator_without_a_control_range_is_refused_by_name() {
     .unwrap();
     let err = lingo::mpc::sampling::PredictiveSampling::new(
         &model,
-        PlannerSettings::quadruped(),
+        PlannerSettings::for_robot(Robot::Quadruped),
         &[0.0],
         0,
     )
@@ -288,11 +275,11 @@ fn an_actuator_without_a_control_range_is_refused_by_name() {
 }
 
 /// A one-row trajectory with these metrics.
-fn trajectory(metrics: &[(&str, f64)]) -> lingo::mpc::run::Trajectory {
-    lingo::mpc::run::Trajectory {
+fn trajectory(metrics: &[(&str, f64)]) -> lingo::envs::mujoco::Trajectory {
+    lingo::envs::mujoco::Trajectory {
         metric_names: metrics.iter().map(|(n, _)| n.to_string()).collect(),
         term_names: vec![],
-        rows: vec![lingo::mpc::run::Row {
+        rows: vec![lingo::envs::mujoco::Row {
             time: 0.0,
             plan: 0,
             metrics: metrics.iter().map(|(_, v)| *v).collect(),
@@ -308,36 +295,35 @@ fn an_apple_near_a_tipped_bowl_is_not_in_the_bowl() {
     let upright = trajectory(&[("apple_bowl_distance", 0.04), ("bowl_up_z", 0.98)]);
     let tipped = trajectory(&[("apple_bowl_distance", 0.04), ("bowl_up_z", 0.5)]);
     let far = trajectory(&[("apple_bowl_distance", 0.2), ("bowl_up_z", 1.0)]);
-    assert!(task.check(&upright).success);
-    let v = task.check(&tipped);
+    assert!(task.check(&upright).unwrap().success);
+    let v = task.check(&tipped).unwrap();
     assert!(!v.success);
     assert!(
         v.measured.contains("bowl up vector z 0.50"),
         "{}",
         v.measured
     );
-    assert!(!task.check(&far).success);
+    assert!(!task.check(&far).unwrap().success);
 }
 
 #[test]
 fn every_task_has_valid_planner_settings_and_standing_looks_further_ahead() {
     for t in tasks::all() {
-        t.planner_settings()
-            .unwrap_or_else(|e| panic!("{}: {e}", t.name));
+        PlannerSettings::for_task(t).unwrap_or_else(|e| panic!("{}: {e}", t.name));
     }
     let stand = tasks::task("stand-on-hind-legs").unwrap();
-    let defaults = PlannerSettings::quadruped();
-    let own = stand.planner_settings().unwrap();
+    let defaults = PlannerSettings::for_robot(Robot::Quadruped);
+    let own = PlannerSettings::for_task(stand).unwrap();
     assert!(own.horizon > defaults.horizon);
     assert_eq!(own.samples, defaults.samples, "only the horizon differs");
 }
 
 /// The quadruped's roll term in a given torso orientation (a quaternion).
 fn roll_term(quat: [f64; 4]) -> f64 {
-    let robot = RobotKind::Quadruped.robot();
+    let robot = Robot::Quadruped.simulation();
     let model = robot.load().unwrap();
     let plan = &plans(
-        RobotKind::Quadruped,
+        Robot::Quadruped,
         "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 0.0); execute_plan(1);",
     )[0];
     let reward = robot.reward(&model, plan).unwrap();
@@ -411,7 +397,7 @@ fn ilqg_swings_a_pendulum_to_its_target_and_holds_it() {
             residual: Box::new(|d| d.qvel()[0].powi(2)),
         },
     ]);
-    let settings = PlannerSettings::quadruped()
+    let settings = PlannerSettings::for_robot(Robot::Quadruped)
         .with_toml("method = \"ilqg\"\nhorizon = 0.5\nthreads = 1")
         .unwrap();
     let mut planner = Ilqg::new(&model, settings, &[0.0]).unwrap();
@@ -429,4 +415,23 @@ fn ilqg_swings_a_pendulum_to_its_target_and_holds_it() {
     let angle = data.qpos()[0];
     assert!((angle - 1.0).abs() < 0.05, "ended at {angle} rad");
     assert!(planner.nominal_return() > -0.01);
+}
+
+#[test]
+fn every_task_reads_only_metrics_its_robot_records() {
+    for t in tasks::all() {
+        let names = t.robot.simulation().metric_names();
+        let zeros: Vec<(&str, f64)> = names.iter().map(|n| (n.as_str(), 0.0)).collect();
+        t.check(&trajectory(&zeros))
+            .unwrap_or_else(|e| panic!("{}: {e}", t.name));
+    }
+    // A check over a trajectory without its metric says which one.
+    let sit = tasks::task("sit-down").unwrap();
+    let err = sit
+        .check(&trajectory(&[("torso_heigth", 0.3)]))
+        .unwrap_err();
+    assert!(
+        matches!(&err, MujocoError::UnknownMetric { name, .. } if name == "torso_height"),
+        "{err}"
+    );
 }

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use lingo::envs::Robot;
 
 /// lingo: check, compile and run LLM-written robot controllers and rewards.
 #[derive(Parser, Debug)]
@@ -133,9 +134,9 @@ pub enum Command {
     /// Prints the key metrics and, with `--task`, the task's success check;
     /// writes the trajectory (CSV) and plots (PNG) into `--out`.
     Mpc {
-        /// quadruped or manipulator.
-        #[arg(long, required_unless_present = "list_tasks")]
-        robot: Option<String>,
+        /// The robot.
+        #[arg(long, value_enum, required_unless_present = "list_tasks")]
+        robot: Option<RobotArg>,
         /// Reward programs (or raw LLM answers), applied in order.
         #[arg(long, num_args = 1.., required_unless_present = "list_tasks")]
         reward: Vec<PathBuf>,
@@ -514,17 +515,31 @@ pub enum GrammarFormat {
     Gbnf,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum RobotArg {
-    Quadruped,
-    Manipulator,
+/// A MuJoCo robot on the command line: its values are
+/// [`Robot::ALL`]'s names, so the robots are named in one place.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RobotArg(pub Robot);
+
+impl ValueEnum for RobotArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        static VARIANTS: std::sync::LazyLock<Vec<RobotArg>> =
+            std::sync::LazyLock::new(|| Robot::ALL.map(RobotArg).to_vec());
+        &VARIANTS
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()))
+    }
 }
 
 impl RobotArg {
-    pub fn robot(self) -> lingo::llm::Robot {
-        match self {
-            RobotArg::Quadruped => lingo::llm::Robot::Quadruped,
-            RobotArg::Manipulator => lingo::llm::Robot::Manipulator,
+    /// The robot as the reward pipeline needs it: its prompt key is its
+    /// name.
+    pub fn reward_robot(self) -> lingo::llm::RewardRobot {
+        lingo::llm::RewardRobot {
+            key: self.0.name().into(),
+            reward_schema: self.0.reward_schema(),
+            baseline_schema: self.0.baseline_schema(),
         }
     }
 }

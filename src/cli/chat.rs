@@ -18,14 +18,14 @@ pub fn run(
     transcript_path: Option<PathBuf>,
     llm: &LlmArgs,
 ) -> Result<ExitCode> {
-    let robot = robot.robot();
+    let robot = robot.reward_robot();
     let prompts = Prompts::bundled()?;
     let (provider, settings) = provider(llm)?;
     let path = transcript_path
-        .unwrap_or_else(|| PathBuf::from(format!("chat_{}.transcript.json", robot.name())));
+        .unwrap_or_else(|| PathBuf::from(format!("chat_{}.transcript.json", robot.key)));
     let mut transcript = Transcript::new(
         "chat",
-        lingo::llm::chat_task(robot, coder_only),
+        lingo::llm::chat_task(&robot, coder_only),
         provider.describe(),
     );
     let mut session = {
@@ -35,11 +35,11 @@ pub fn run(
             prompts: &prompts,
             transcript: &mut transcript,
         };
-        ChatSession::new(&mut run, robot, coder_only)?
+        ChatSession::new(&mut run, robot.clone(), coder_only)?
     };
     eprintln!(
         "lingo chat with the {}: one instruction per line; /quit to end. Transcript: {}",
-        robot.name(),
+        robot.key,
         path.display()
     );
     let mut failures = 0;

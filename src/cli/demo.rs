@@ -193,15 +193,16 @@ pub fn run() -> Result<ExitCode> {
 fn llm_pipelines() -> Result<usize> {
     use lingo::llm::{
         generate_controller, generate_reward, ControllerRequest, Prompts, Provider, ReplayProvider,
-        RewardRequest, Robot, Run, Settings, Transcript,
+        RewardRequest, Run, Settings, Transcript,
     };
     println!("\nLLM pipelines, replayed offline from the bundled transcripts:");
     let prompts = Prompts::bundled()?;
     let replay = ReplayProvider::bundled();
     let settings = Settings::default();
-    let controller = ControllerRequest::for_env(&prompts, "PandaPickAndPlace", None)?;
+    let controller =
+        ControllerRequest::for_env(&prompts, "PandaPickAndPlace", None, lingo::envs::schema)?;
     let reward = RewardRequest {
-        robot: Robot::Quadruped,
+        robot: super::args::RobotArg(lingo::envs::Robot::Quadruped).reward_robot(),
         instruction: "Stand up on two back feet and keep balance".into(),
         coder_only: false,
         baseline: false,
@@ -336,15 +337,16 @@ fn guided_learning() -> Result<()> {
 /// Two reward programs on the MuJoCo robots, planned by predictive
 /// sampling, each checked against its task.
 fn planned_motions() -> Result<usize> {
-    use lingo::mpc::{run::run_programs, tasks, RobotKind};
-    const RUNS: &[(RobotKind, &str, &str)] = &[
+    use lingo::envs::{mujoco::tasks, Robot};
+    use lingo::mpc::{run_programs, PlannerSettings};
+    const RUNS: &[(Robot, &str, &str)] = &[
         (
-            RobotKind::Quadruped,
+            Robot::Quadruped,
             "face-sunset",
             include_str!("../../examples/rewards/quadruped_face_sunset.rhai"),
         ),
         (
-            RobotKind::Manipulator,
+            Robot::Manipulator,
             "touch-apple",
             include_str!("../../examples/rewards/manipulator_touch_apple.rhai"),
         ),
@@ -354,18 +356,18 @@ fn planned_motions() -> Result<usize> {
     );
     let mut failures = 0;
     for &(kind, task, src) in RUNS {
-        let robot = kind.robot();
+        let robot = kind.simulation();
         let task = tasks::task(task).expect("a bundled task");
         let plans = RewardProgram::compile(src, &robot.schema())?.run()?.plans;
         let (traj, stats) = run_programs(
-            robot.as_ref(),
+            robot,
             &plans,
             Some(2.0),
-            &task.planner_settings()?,
+            &PlannerSettings::for_task(task)?,
             0,
             |_| {},
         )?;
-        let v = task.check(&traj);
+        let v = task.check(&traj)?;
         println!(
             "  {} on the {}: {} ({:.1} s simulated, real-time factor {:.2}) -> {}",
             task.example,

@@ -121,7 +121,9 @@ pub fn run(what: Generate) -> Result<ExitCode> {
             llm,
         } => {
             let mut req = match schema {
-                None => ControllerRequest::for_env(&prompts, env, task.as_deref())?,
+                None => {
+                    ControllerRequest::for_env(&prompts, env, task.as_deref(), lingo::envs::schema)?
+                }
                 Some(s) => ControllerRequest {
                     env: env.clone(),
                     schema: super::load_schema(s)?,
@@ -152,13 +154,13 @@ pub fn run(what: Generate) -> Result<ExitCode> {
             llm,
         } => {
             let req = RewardRequest {
-                robot: robot.robot(),
+                robot: robot.reward_robot(),
                 instruction: instruction.trim().to_string(),
                 coder_only: *coder_only,
                 baseline: *baseline,
             };
             let stem = file_stem(instruction);
-            ("reward", Request::Reward(req), out, llm, stem)
+            ("reward", Request::Reward(Box::new(req)), out, llm, stem)
         }
     };
     let (provider, settings) = provider(llm)?;
@@ -198,7 +200,7 @@ pub fn run(what: Generate) -> Result<ExitCode> {
 
 enum Request {
     Controller(Box<ControllerRequest>),
-    Reward(RewardRequest),
+    Reward(Box<RewardRequest>),
 }
 
 fn finish(r: Repaired, out: &Path) -> Result<ExitCode> {

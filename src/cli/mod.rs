@@ -97,8 +97,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             if list_tasks {
                 return mpc::list_tasks();
             }
+            let Some(args::RobotArg(robot)) = robot else {
+                anyhow::bail!("--robot is required unless --list-tasks is given");
+            };
             mpc::run(&mpc::Args {
-                robot: robot.as_deref().unwrap_or_default(),
+                robot,
                 rewards: &reward,
                 seconds,
                 seed,
@@ -138,7 +141,7 @@ pub fn load_schema(name: &str) -> Result<Schema> {
     }
     bail!(
         "unknown schema `{name}`; bundled schemas: {}",
-        lingo::envs::SCHEMA_NAMES.join(", ")
+        lingo::envs::schema_names().collect::<Vec<_>>().join(", ")
     )
 }
 

@@ -1,5 +1,6 @@
-//! `lingo mpc`: reward programs on a MuJoCo robot under predictive
-//! sampling, with a trajectory, plots and an optional success check.
+//! `lingo mpc`: reward programs on a MuJoCo robot under model-predictive
+//! control (predictive sampling or iLQG), with a trajectory, plots and an
+//! optional success check.
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -7,13 +8,15 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use lingo::mpc::{run::run_programs, tasks, RobotKind};
+use lingo::envs::mujoco::{tasks, MujocoRobot, Trajectory};
+use lingo::envs::Robot;
+use lingo::mpc::{run_programs, PlannerSettings};
 use lingo::runtime::{Plan, RewardProgram};
 
 use super::plot::{draw_time_series, Panel};
 
 pub struct Args<'a> {
-    pub robot: &'a str,
+    pub robot: Robot,
     pub rewards: &'a [std::path::PathBuf],
     pub seconds: Option<f64>,
     pub seed: u64,
@@ -35,7 +38,7 @@ pub fn list_tasks() -> Result<ExitCode> {
         println!(
             "{:24} {:12} {}{planner}",
             t.name,
-            format!("{:?}", t.robot).to_lowercase(),
+            t.robot.name(),
             t.instruction
         );
     }
@@ -43,16 +46,10 @@ pub fn list_tasks() -> Result<ExitCode> {
 }
 
 pub fn run(a: &Args) -> Result<ExitCode> {
-    let Some(kind) = RobotKind::from_name(a.robot) else {
-        bail!(
-            "unknown robot `{}`; choose quadruped or manipulator",
-            a.robot
-        );
-    };
-    let robot = kind.robot();
+    let robot = a.robot.simulation();
     let task = match a.task {
         Some(name) => match tasks::task(name) {
-            Some(t) if t.robot == kind => Some(t),
+            Some(t) if t.robot == a.robot => Some(t),
             Some(_) => bail!("task `{name}` is not a {} task", robot.name()),
             None => bail!("unknown task `{name}`; `lingo mpc --list-tasks` names them"),
         },
@@ -78,9 +75,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
                 "planner: the task's settings ({})",
                 t.planner.replace('\n', ", ")
             );
-            t.planner_settings()?
+            PlannerSettings::for_task(t)?
         }
-        _ => robot.planner_settings(),
+        _ => PlannerSettings::for_robot(a.robot),
     };
     if let Some(p) = a.planner {
         let text =
@@ -97,7 +94,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         ProgressStyle::with_template("{bar:40} {msg} [{elapsed_precise}]")
             .expect("a valid template"),
     );
-    let (traj, stats) = run_programs(robot.as_ref(), &plans, a.seconds, &settings, a.seed, |t| {
+    let (traj, stats) = run_programs(robot, &plans, a.seconds, &settings, a.seed, |t| {
         bar.set_position((t * 1000.0) as u64);
         bar.set_message(format!("{t:.2} / {total:.2} s simulated"));
     })?;
@@ -113,6 +110,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             .iter()
             .filter_map(|n| {
                 traj.metric(n)
+                    .ok()
                     .map(|v| (n.to_string(), times.iter().copied().zip(v).collect()))
             })
             .collect()
@@ -171,10 +169,10 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     }
     println!("wrote {} and {}", csv.display(), png.display());
     if let Some(path) = a.video {
-        write_video(robot.as_ref(), &traj, path, a.frames, a.fps)?;
+        write_video(robot, &traj, path, a.frames, a.fps)?;
     }
     if let Some(t) = task {
-        let v = t.check(&traj);
+        let v = t.check(&traj)?;
         println!("task {}: {}", t.name, v.measured);
         println!("success: {}", if v.success { "yes" } else { "no" });
         if !v.success {
@@ -203,8 +201,8 @@ fn is_mp4(path: &Path, fps: f64) -> Result<bool> {
 /// `--video`: a contact sheet (.png) or an MP4. The run's results are
 /// already written, so a machine without a renderer loses nothing else.
 fn write_video(
-    robot: &dyn lingo::mpc::MpcRobot,
-    traj: &lingo::mpc::run::Trajectory,
+    robot: &dyn MujocoRobot,
+    traj: &Trajectory,
     path: &Path,
     frames: usize,
     fps: f64,

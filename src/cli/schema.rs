@@ -8,7 +8,7 @@ use super::args::SchemaFormat;
 
 pub fn print(name: Option<&str>, format: SchemaFormat, list: bool) -> Result<ExitCode> {
     if list {
-        for n in lingo::envs::SCHEMA_NAMES {
+        for n in lingo::envs::schema_names() {
             let s = lingo::envs::schema(n).expect("registered");
             let kind = if s.is_controller() {
                 "controller"

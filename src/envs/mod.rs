@@ -1,28 +1,40 @@
-//! Simulation environments and the schemas of the robots they drive.
+//! The robots: their schemas (data, always built) and their simulations
+//! (behind the `panda` and `mujoco` features).
 //!
-//! Each robot publishes its schema(s) here; [`schema`] is the one
-//! registry the CLI and tests use.
+//! [`SCHEMAS`] is the one registry of bundled schemas and [`Robot`] the
+//! one identity of the MuJoCo robots; the CLI, the prompts and the tests
+//! resolve names through them.
 
 pub mod manipulator;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 pub mod panda;
 pub mod quadruped;
 pub mod rlbench;
 
 use crate::lang::schema::Schema;
 
-/// Names of every bundled schema.
-pub const SCHEMA_NAMES: &[&str] = &[
-    "panda-reach",
-    "panda-push",
-    "panda-slide",
-    "panda-pick-and-place",
-    "panda-stack",
-    "quadruped-reward",
-    "manipulator-reward",
-    "rlbench-pose",
-    "quadruped-baseline",
-    "manipulator-baseline",
+/// A bundled schema's name and how to build it.
+pub type SchemaEntry = (&'static str, fn() -> Schema);
+
+/// Every bundled schema.
+pub const SCHEMAS: &[SchemaEntry] = &[
+    ("panda-reach", panda::reach_schema),
+    ("panda-push", panda::push_schema),
+    ("panda-slide", panda::slide_schema),
+    ("panda-pick-and-place", panda::pick_and_place_schema),
+    ("panda-stack", panda::stack_schema),
+    ("quadruped-reward", quadruped::reward_schema),
+    ("manipulator-reward", manipulator::reward_schema),
+    ("rlbench-pose", rlbench::pose_schema),
+    ("quadruped-baseline", quadruped::baseline_schema),
+    ("manipulator-baseline", manipulator::baseline_schema),
 ];
+
+/// Names of every bundled schema, in [`SCHEMAS`] order.
+pub fn schema_names() -> impl Iterator<Item = &'static str> {
+    SCHEMAS.iter().map(|(name, _)| *name)
+}
 
 /// A bundled schema by name.
 ///
@@ -32,17 +44,72 @@ pub const SCHEMA_NAMES: &[&str] = &[
 /// assert!(lingo::envs::schema("nope").is_none());
 /// ```
 pub fn schema(name: &str) -> Option<Schema> {
-    Some(match name {
-        "panda-reach" => panda::reach_schema(),
-        "panda-push" => panda::push_schema(),
-        "panda-slide" => panda::slide_schema(),
-        "panda-pick-and-place" => panda::pick_and_place_schema(),
-        "panda-stack" => panda::stack_schema(),
-        "quadruped-reward" => quadruped::reward_schema(),
-        "manipulator-reward" => manipulator::reward_schema(),
-        "rlbench-pose" => rlbench::pose_schema(),
-        "quadruped-baseline" => quadruped::baseline_schema(),
-        "manipulator-baseline" => manipulator::baseline_schema(),
-        _ => return None,
-    })
+    SCHEMAS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, build)| build())
+}
+
+/// The MuJoCo robots of Language to Rewards.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Robot {
+    /// The 12-DoF quadruped.
+    Quadruped,
+    /// The 7-DoF arm with a 20-DoF hand.
+    Manipulator,
+}
+
+impl Robot {
+    /// Every robot, in the order the CLI lists them.
+    pub const ALL: [Robot; 2] = [Robot::Quadruped, Robot::Manipulator];
+
+    /// Its name, as the CLI and the prompts spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Robot::Quadruped => "quadruped",
+            Robot::Manipulator => "manipulator",
+        }
+    }
+
+    /// The robot of a name.
+    ///
+    /// ```
+    /// use lingo::envs::Robot;
+    /// assert_eq!(Robot::from_name("quadruped"), Some(Robot::Quadruped));
+    /// assert_eq!(Robot::from_name("biped"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<Robot> {
+        Robot::ALL.into_iter().find(|r| r.name() == name)
+    }
+
+    /// The schema its reward programs are checked against.
+    pub fn reward_schema(self) -> Schema {
+        match self {
+            Robot::Quadruped => quadruped::reward_schema(),
+            Robot::Manipulator => manipulator::reward_schema(),
+        }
+    }
+
+    /// The schema of its Code-as-Policies primitives.
+    pub fn baseline_schema(self) -> Schema {
+        match self {
+            Robot::Quadruped => quadruped::baseline_schema(),
+            Robot::Manipulator => manipulator::baseline_schema(),
+        }
+    }
+
+    /// Its simulation.
+    #[cfg(feature = "mujoco")]
+    pub fn simulation(self) -> &'static dyn mujoco::MujocoRobot {
+        match self {
+            Robot::Quadruped => &quadruped::Quadruped,
+            Robot::Manipulator => &manipulator::Manipulator,
+        }
+    }
+}
+
+impl std::fmt::Display for Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }

@@ -57,10 +57,10 @@ pub use error::LlmError;
 pub use http::{strip_userinfo, HttpProvider, MAX_RESPONSE_BYTES};
 pub use pipeline::{
     chat_task, generate_controller, generate_reward, ChatSession, ControllerRequest, RewardRequest,
-    Robot,
+    RewardRobot,
 };
 pub use prompts::{
-    template_ref, ControllerTask, Prompts, Rendered, CONTROLLER_EXAMPLES, TEMPLATES,
+    template_ref, CoderExample, ControllerTask, Prompts, Rendered, CONTROLLER_EXAMPLES, TEMPLATES,
 };
 pub use repair::{Repaired, Run, Settings, DEFAULT_REPAIR_ROUNDS};
 pub use replay::{CachedProvider, ReplayProvider, ScriptedProvider};

@@ -8,63 +8,39 @@ use super::chat::Message;
 use super::prompts::CONTROLLER_EXAMPLES;
 use super::repair::{Repaired, Run};
 use super::LlmError;
-use crate::lang::schema::Schema;
+use crate::lang::schema::{FunctionKind, ProgramKind, Schema};
 
-/// A robot of the reward pipeline.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Robot {
-    /// L2R's quadruped.
-    Quadruped,
-    /// L2R's arm with a dexterous hand.
-    Manipulator,
+/// The robot a reward pipeline writes for: its prompt key and the schemas
+/// its programs are checked against. The caller resolves robots (the CLI
+/// through `envs::Robot`); the pipeline needs only what is here.
+#[derive(Clone, Debug)]
+pub struct RewardRobot {
+    /// The robot's key in the prompts: its Motion Descriptor template is
+    /// `motion_descriptor_{key}.jinja` and its Reward Coder example
+    /// `[coder_example.{key}]` in `prompts/tasks.toml`.
+    pub key: String,
+    /// The schema reward programs are checked against.
+    pub reward_schema: Schema,
+    /// The schema of the Code-as-Policies baseline's primitives.
+    pub baseline_schema: Schema,
 }
 
-impl Robot {
-    /// Parse `quadruped` or `manipulator`.
-    pub fn parse(s: &str) -> Option<Robot> {
-        match s {
-            "quadruped" => Some(Robot::Quadruped),
-            "manipulator" => Some(Robot::Manipulator),
-            _ => None,
-        }
+impl RewardRobot {
+    fn descriptor_template(&self) -> String {
+        format!("motion_descriptor_{}.jinja", self.key)
     }
 
-    /// Its name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Robot::Quadruped => "quadruped",
-            Robot::Manipulator => "manipulator",
-        }
-    }
-
-    /// The schema reward programs are checked against.
-    pub fn reward_schema(self) -> Schema {
-        match self {
-            Robot::Quadruped => crate::envs::quadruped::reward_schema(),
-            Robot::Manipulator => crate::envs::manipulator::reward_schema(),
-        }
-    }
-
-    /// The schema of the Code-as-Policies primitives.
-    pub fn baseline_schema(self) -> Schema {
-        match self {
-            Robot::Quadruped => crate::envs::quadruped::baseline_schema(),
-            Robot::Manipulator => crate::envs::manipulator::baseline_schema(),
-        }
-    }
-
-    fn descriptor_template(self) -> &'static str {
-        match self {
-            Robot::Quadruped => "motion_descriptor_quadruped.jinja",
-            Robot::Manipulator => "motion_descriptor_manipulator.jinja",
-        }
-    }
-
-    fn description(self) -> &'static str {
-        match self {
-            Robot::Quadruped => "quadruped robot",
-            Robot::Manipulator => "robot arm with a dexterous hand",
-        }
+    /// The coder example and its code, or an error naming the key.
+    fn coder_example<'p>(
+        &self,
+        prompts: &'p super::Prompts,
+    ) -> Result<(&'p super::prompts::CoderExample, &'static str), LlmError> {
+        prompts
+            .coder_example(&self.key)
+            .ok_or_else(|| LlmError::Template {
+                name: "tasks.toml".into(),
+                detail: format!("no coder example for `{}`", self.key),
+            })
     }
 }
 
@@ -96,12 +72,14 @@ pub struct ControllerRequest {
 }
 
 impl ControllerRequest {
-    /// The request for a bundled Panda env, with its default task
-    /// description unless `task` is given.
+    /// The request for an env the prompts know, with its default task
+    /// description unless `task` is given; `schema_of` resolves the
+    /// schema name the prompts give it (e.g. `lingo::envs::schema`).
     pub fn for_env(
         prompts: &super::Prompts,
         env: &str,
         task: Option<&str>,
+        schema_of: impl FnOnce(&str) -> Option<Schema>,
     ) -> Result<Self, LlmError> {
         let t = prompts.controller_task(env).ok_or_else(|| {
             LlmError::Config(format!(
@@ -109,7 +87,7 @@ impl ControllerRequest {
                 prompts.controller_envs().join(", ")
             ))
         })?;
-        let schema = crate::envs::schema(&t.schema).ok_or_else(|| {
+        let schema = schema_of(&t.schema).ok_or_else(|| {
             LlmError::Config(format!("env `{env}` names unknown schema `{}`", t.schema))
         })?;
         Ok(Self {
@@ -141,7 +119,7 @@ pub fn generate_controller(
     run: &mut Run<'_>,
     req: &ControllerRequest,
 ) -> Result<Repaired, LlmError> {
-    let crate::lang::schema::ProgramKind::Controller {
+    let ProgramKind::Controller {
         entry, output_doc, ..
     } = &req.schema.kind
     else {
@@ -170,7 +148,7 @@ pub fn generate_controller(
         .schema
         .functions
         .iter()
-        .filter(|f| f.kind == crate::lang::schema::FunctionKind::Host)
+        .filter(|f| f.kind == FunctionKind::Host)
         .map(|f| {
             let params: Vec<_> = f.params.iter().map(|p| p.name.as_str()).collect();
             format!("{}({}): {}", f.name, params.join(", "), f.doc)
@@ -213,7 +191,7 @@ pub fn generate_controller(
 #[derive(Clone, Debug)]
 pub struct RewardRequest {
     /// The robot.
-    pub robot: Robot,
+    pub robot: RewardRobot,
     /// The user's instruction, e.g. `Sit down`.
     pub instruction: String,
     /// Skip the Motion Descriptor (L2R's ablation).
@@ -226,8 +204,8 @@ impl RewardRequest {
     /// The request as a transcript records it.
     pub fn to_json(&self) -> serde_json::Value {
         json!({
-            "label": format!("{}: {}", self.robot.name(), self.instruction),
-            "robot": self.robot.name(),
+            "label": format!("{}: {}", self.robot.key, self.instruction),
+            "robot": self.robot.key,
             "instruction": self.instruction,
             "coder_only": self.coder_only,
             "baseline": self.baseline,
@@ -239,27 +217,28 @@ impl RewardRequest {
 /// instruction.
 pub fn generate_reward(run: &mut Run<'_>, req: &RewardRequest) -> Result<Repaired, LlmError> {
     if req.baseline {
-        let schema = req.robot.baseline_schema();
+        let schema = &req.robot.baseline_schema;
+        let (example, _) = req.robot.coder_example(run.prompts)?;
         let prompt = run.render(
             "baseline_cap.jinja",
             json!({
-                "robot": req.robot.description(),
+                "robot": example.robot,
                 "api": schema.to_markdown(),
                 "instruction": req.instruction,
             }),
         )?;
         let mut messages = vec![Message::user(prompt)];
-        return run.ask_program("baseline", &mut messages, &schema);
+        return run.ask_program("baseline", &mut messages, schema);
     }
-    let mut session = ChatSession::new(run, req.robot, req.coder_only)?;
+    let mut session = ChatSession::new(run, req.robot.clone(), req.coder_only)?;
     session.turn(run, &req.instruction)
 }
 
 /// What a chat transcript records as its task.
-pub fn chat_task(robot: Robot, coder_only: bool) -> serde_json::Value {
+pub fn chat_task(robot: &RewardRobot, coder_only: bool) -> serde_json::Value {
     json!({
-        "label": format!("chat with the {}", robot.name()),
-        "robot": robot.name(),
+        "label": format!("chat with the {}", robot.key),
+        "robot": robot.key,
         "coder_only": coder_only,
     })
 }
@@ -268,8 +247,7 @@ pub fn chat_task(robot: Robot, coder_only: bool) -> serde_json::Value {
 /// "higher" in a later instruction can refer to an earlier turn.
 #[derive(Clone, Debug)]
 pub struct ChatSession {
-    robot: Robot,
-    schema: Schema,
+    robot: RewardRobot,
     coder_only: bool,
     descriptor: Vec<Message>,
     coder: Vec<Message>,
@@ -277,23 +255,17 @@ pub struct ChatSession {
 
 impl ChatSession {
     /// A fresh session; renders both system prompts.
-    pub fn new(run: &mut Run<'_>, robot: Robot, coder_only: bool) -> Result<Self, LlmError> {
-        let schema = robot.reward_schema();
+    pub fn new(run: &mut Run<'_>, robot: RewardRobot, coder_only: bool) -> Result<Self, LlmError> {
+        let schema = &robot.reward_schema;
         let descriptor = if coder_only {
             Vec::new()
         } else {
             vec![Message::system(run.render(
-                robot.descriptor_template(),
-                entity_context(&schema),
+                &robot.descriptor_template(),
+                entity_context(schema),
             )?)]
         };
-        let (example, code) =
-            run.prompts
-                .coder_example(robot.name())
-                .ok_or_else(|| LlmError::Template {
-                    name: "tasks.toml".into(),
-                    detail: format!("no coder example for {}", robot.name()),
-                })?;
+        let (example, code) = robot.coder_example(run.prompts)?;
         let entity_sets: Vec<String> = schema
             .entities
             .iter()
@@ -302,7 +274,7 @@ impl ChatSession {
         let coder = vec![Message::system(run.render(
             "reward_coder.jinja",
             json!({
-                "robot": robot.description(),
+                "robot": example.robot,
                 "api": schema.to_markdown(),
                 "example_description": example.description.trim(),
                 "example_code": code.trim_end(),
@@ -311,7 +283,6 @@ impl ChatSession {
         )?)];
         Ok(Self {
             robot,
-            schema,
             coder_only,
             descriptor,
             coder,
@@ -319,13 +290,13 @@ impl ChatSession {
     }
 
     /// The robot.
-    pub fn robot(&self) -> Robot {
-        self.robot
+    pub fn robot(&self) -> &RewardRobot {
+        &self.robot
     }
 
     /// The schema programs are checked against.
     pub fn schema(&self) -> &Schema {
-        &self.schema
+        &self.robot.reward_schema
     }
 
     /// One instruction: describe the motion (unless coder-only), write
@@ -350,6 +321,6 @@ impl ChatSession {
                 .content
         };
         self.coder.push(Message::user(coder_input));
-        run.ask_program("coder", &mut self.coder, &self.schema)
+        run.ask_program("coder", &mut self.coder, &self.robot.reward_schema)
     }
 }

@@ -104,9 +104,12 @@ pub struct ControllerTask {
     pub task: String,
 }
 
-/// The example the Reward Coder is shown.
+/// The example the Reward Coder is shown, and how its prompts name the
+/// robot.
 #[derive(Clone, Debug, Deserialize)]
 pub struct CoderExample {
+    /// The robot in the prompts' words, e.g. `quadruped robot`.
+    pub robot: String,
     /// File under `examples/rewards/`.
     pub file: String,
     /// Its motion description.

@@ -18,8 +18,9 @@
 use mujoco_rs::prelude::{MjData, MjModel};
 use nalgebra::{DMatrix, DVector};
 
-use super::workers::{parallel, STATE};
+use super::workers::parallel;
 use super::{Data, MpcError, Planner, PlannerSettings, Reward};
+use crate::envs::mujoco::STATE_INTEGRATION as STATE;
 
 /// Finite-difference step on states and controls.
 const EPS: f64 = 1e-6;
@@ -482,9 +483,7 @@ impl Planner for Ilqg<'_> {
         }
         let Some((ks, gains)) = solved else {
             self.workers = workers;
-            return Err(MpcError::Planner(
-                "iLQG: no positive-definite control Hessian even with strong regularisation".into(),
-            ));
+            return Err(MpcError::NoDescent);
         };
         let this = &*self;
         let drift = drifts(self.model, &self.policy.states);

@@ -23,53 +23,23 @@
 
 pub mod ilqg;
 pub mod planner;
-pub mod reward;
-pub mod robot;
 pub mod run;
 pub mod sampling;
 pub mod spline;
-pub mod tasks;
 pub mod video;
 mod workers;
 
 pub use planner::{Method, Planner, PlannerSettings};
-pub use reward::{Reward, Term};
-pub use robot::{CameraView, MpcRobot, RobotKind};
+pub use run::{run_programs, RunStats};
 
-use mujoco_rs::prelude::{MjData, MjModel};
-
-/// The simulation state a reward term reads.
-pub type Data<'m> = MjData<&'m MjModel>;
+pub use crate::envs::mujoco::{Data, MujocoError, Reward, Term, Trajectory};
 
 /// Errors of the MPC layer.
 #[derive(Debug, thiserror::Error)]
 pub enum MpcError {
-    /// The bundled model did not load.
-    #[error("the {robot} model did not load: {message}")]
-    Model {
-        /// Which robot.
-        robot: &'static str,
-        /// MuJoCo's message.
-        message: String,
-    },
-    /// A name the reward refers to is not in the model.
-    #[error("the {robot} model has no {kind} named `{name}`")]
-    UnknownName {
-        /// Which robot.
-        robot: &'static str,
-        /// body, site, joint...
-        kind: &'static str,
-        /// The name.
-        name: String,
-    },
-    /// A setter call the robot cannot turn into terms.
-    #[error("{function}: {message}")]
-    BadCall {
-        /// The setter.
-        function: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// The robot could not load, start or build a reward.
+    #[error(transparent)]
+    Robot(#[from] MujocoError),
     /// The simulation produced non-finite state.
     #[error("the simulation diverged at t = {time:.3} s (non-finite state)")]
     Diverged {
@@ -78,11 +48,52 @@ pub enum MpcError {
     },
     /// Bad planner settings.
     #[error("planner settings: {0}")]
-    Settings(String),
-    /// The planner could not produce a plan.
-    #[error("planner: {0}")]
-    Planner(String),
+    Settings(#[from] SettingsError),
+    /// A rollout worker thread panicked.
+    #[error("planner: a rollout worker stopped")]
+    WorkerStopped,
+    /// iLQG's backward pass failed at every regularisation it tries.
+    #[error(
+        "planner: iLQG found no positive-definite control Hessian even with strong regularisation"
+    )]
+    NoDescent,
     /// Frames could not be rendered or written.
     #[error("video: {0}")]
-    Video(String),
+    Video(#[from] video::VideoError),
+}
+
+/// What is wrong with planner settings.
+#[derive(Debug, thiserror::Error)]
+pub enum SettingsError {
+    /// The TOML did not parse, or set a field to the wrong type.
+    #[error("{0}")]
+    Toml(#[from] toml::de::Error),
+    /// The settings did not serialise (a bug: every field is plain data).
+    #[error("{0}")]
+    Serialize(#[from] toml::ser::Error),
+    /// A field is out of its range.
+    #[error("{field} must be {rule}")]
+    OutOfRange {
+        /// The field.
+        field: &'static str,
+        /// Its range, in words.
+        rule: &'static str,
+    },
+    /// The start has the wrong number of controls.
+    #[error("{given} initial controls for {actuators} actuators")]
+    InitialControls {
+        /// Controls given.
+        given: usize,
+        /// Actuators in the model.
+        actuators: usize,
+    },
+    /// Sampling needs a control range on every actuator.
+    #[error(
+        "actuator {actuator} has no control range; give it a ctrlrange \
+         (or inheritrange=\"1\"), since the planner samples within it"
+    )]
+    NoControlRange {
+        /// The actuator's name, or `#index`.
+        actuator: String,
+    },
 }

@@ -3,7 +3,8 @@
 use mujoco_rs::prelude::MjModel;
 use serde::{Deserialize, Serialize};
 
-use super::{Data, MpcError, Reward};
+use super::{Data, MpcError, Reward, SettingsError};
+use crate::envs::Robot;
 
 /// A receding-horizon planner: from the current state, improve the plan;
 /// then say which controls to apply in a state. Predictive sampling
@@ -35,14 +36,16 @@ pub enum Method {
 }
 
 /// Planner settings, readable from TOML. Every field has a
-/// default per robot ([`PlannerSettings::quadruped`],
-/// [`PlannerSettings::manipulator`]); a TOML file may set any subset.
+/// default per robot ([`PlannerSettings::for_robot`]); a TOML file may set
+/// any subset.
 ///
 /// ```
+/// use lingo::envs::Robot;
 /// use lingo::mpc::PlannerSettings;
-/// let s = PlannerSettings::quadruped().with_toml("samples = 8\nhorizon = 0.2").unwrap();
+/// let defaults = PlannerSettings::for_robot(Robot::Quadruped);
+/// let s = defaults.with_toml("samples = 8\nhorizon = 0.2").unwrap();
 /// assert_eq!(s.samples, 8);
-/// assert_eq!(s.knots, PlannerSettings::quadruped().knots);
+/// assert_eq!(s.knots, defaults.knots);
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -74,6 +77,19 @@ impl Default for PlannerSettings {
 }
 
 impl PlannerSettings {
+    /// A robot's defaults, from the table below.
+    pub fn for_robot(robot: Robot) -> Self {
+        match robot {
+            Robot::Quadruped => Self::quadruped(),
+            Robot::Manipulator => Self::manipulator(),
+        }
+    }
+
+    /// A task's settings: its robot's defaults with the task's TOML on top.
+    pub fn for_task(task: &crate::envs::mujoco::tasks::Task) -> Result<Self, MpcError> {
+        Self::for_robot(task.robot).with_toml(task.planner)
+    }
+
     /// Defaults for the quadruped (MuJoCo MPC's quadruped task uses a
     /// similar horizon and a few spline points).
     pub fn quadruped() -> Self {
@@ -105,41 +121,36 @@ impl PlannerSettings {
 
     /// These settings with the fields a TOML document sets replaced.
     pub fn with_toml(&self, text: &str) -> Result<Self, MpcError> {
-        let mut table: toml::Table =
-            toml::from_str(&toml::to_string(self).map_err(|e| MpcError::Settings(e.to_string()))?)
-                .map_err(|e| MpcError::Settings(e.to_string()))?;
-        let over: toml::Table =
-            toml::from_str(text).map_err(|e| MpcError::Settings(e.to_string()))?;
+        let over: toml::Table = toml::from_str(text).map_err(SettingsError::from)?;
+        let mut table = toml::Table::try_from(self).map_err(SettingsError::from)?;
         for (k, v) in over {
             table.insert(k, v);
         }
-        let s: Self = table
-            .try_into()
-            .map_err(|e: toml::de::Error| MpcError::Settings(e.to_string()))?;
+        let s: Self = table.try_into().map_err(SettingsError::from)?;
         s.validate()?;
         Ok(s)
     }
 
     /// Reject settings the planner cannot use.
     pub fn validate(&self) -> Result<(), MpcError> {
-        let bad = |m: &str| Err(MpcError::Settings(m.into()));
+        let bad = |field, rule| Err(SettingsError::OutOfRange { field, rule }.into());
         if self.samples < 1 {
-            return bad("samples must be at least 1");
+            return bad("samples", "at least 1");
         }
         if self.knots < 2 {
-            return bad("knots must be at least 2");
+            return bad("knots", "at least 2");
         }
         if !(self.horizon.is_finite() && self.horizon > 0.0) {
-            return bad("horizon must be positive");
+            return bad("horizon", "positive");
         }
         if !(self.noise.is_finite() && self.noise >= 0.0) {
-            return bad("noise must be non-negative");
+            return bad("noise", "non-negative");
         }
         if !(self.control_interval.is_finite() && self.control_interval > 0.0) {
-            return bad("control_interval must be positive");
+            return bad("control_interval", "positive");
         }
         if !(self.ilqg_step.is_finite() && self.ilqg_step > 0.0 && self.ilqg_step <= self.horizon) {
-            return bad("ilqg_step must be positive and at most the horizon");
+            return bad("ilqg_step", "positive and at most the horizon");
         }
         Ok(())
     }
@@ -151,10 +162,11 @@ impl PlannerSettings {
         self.validate()?;
         let nu = model.ffi().nu as usize;
         if initial.len() != nu {
-            return Err(MpcError::Settings(format!(
-                "{} initial controls for {nu} actuators",
-                initial.len()
-            )));
+            return Err(SettingsError::InitialControls {
+                given: initial.len(),
+                actuators: nu,
+            }
+            .into());
         }
         Ok(())
     }

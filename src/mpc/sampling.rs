@@ -8,8 +8,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::spline::Spline;
-use super::workers::{parallel, STATE};
-use super::{Data, MpcError, Planner, PlannerSettings, Reward};
+use super::workers::parallel;
+use super::{Data, MpcError, Planner, PlannerSettings, Reward, SettingsError};
+use crate::envs::mujoco::STATE_INTEGRATION as STATE;
 use crate::rng::gaussian;
 
 /// The planner. It borrows the model, and keeps one `MjData` per worker
@@ -46,10 +47,7 @@ impl<'m> PredictiveSampling<'m> {
             let name = model
                 .id_to_name(MjtObjBase::mjOBJ_ACTUATOR, j)
                 .map_or_else(|| format!("#{j}"), |n| format!("`{n}`"));
-            return Err(MpcError::Settings(format!(
-                "actuator {name} has no control range; give it a ctrlrange \
-                 (or inheritrange=\"1\"), since the planner samples within it"
-            )));
+            return Err(SettingsError::NoControlRange { actuator: name }.into());
         }
         let spacing = settings.horizon / (settings.knots - 1) as f64;
         let nominal = Spline::constant(0.0, spacing, settings.knots, initial);

@@ -11,8 +11,68 @@
 
 use std::path::Path;
 
-use super::run::Trajectory;
-use super::{MpcError, MpcRobot};
+use super::MpcError;
+use crate::envs::mujoco::{MujocoError, MujocoRobot, Trajectory};
+
+/// Why frames could not be rendered or written.
+#[derive(Debug, thiserror::Error)]
+pub enum VideoError {
+    /// This build has no renderer.
+    #[error("this lingo was built without the `video` feature (mujoco-rs's renderer)")]
+    NotBuilt,
+    /// The frames asked for do not fit the model's offscreen buffer.
+    #[error("{width}x{height} frames are larger than the {robot} model's offscreen buffer ({max_width}x{max_height})")]
+    TooLarge {
+        /// Asked width.
+        width: usize,
+        /// Asked height.
+        height: usize,
+        /// The robot.
+        robot: &'static str,
+        /// The buffer's width.
+        max_width: usize,
+        /// The buffer's height.
+        max_height: usize,
+    },
+    /// No EGL context could be made.
+    #[error("no offscreen renderer on this machine ({0}); it needs EGL with a GPU or Mesa's software driver (Debian: libegl1 libegl-mesa0)")]
+    NoRenderer(String),
+    /// A recorded row does not fit the model.
+    #[error("row {row} has {recorded} joint positions, the model {model}")]
+    RowMismatch {
+        /// The row.
+        row: usize,
+        /// Its joint positions.
+        recorded: usize,
+        /// The model's.
+        model: usize,
+    },
+    /// The renderer failed on a frame.
+    #[error("rendering: {0}")]
+    Render(String),
+    /// Nothing to write.
+    #[error("no frames to write")]
+    NoFrames,
+    /// The PNG could not be written.
+    #[error("writing {path}: {source}")]
+    Png {
+        /// Where.
+        path: std::path::PathBuf,
+        /// Why.
+        source: image::ImageError,
+    },
+    /// MP4 needs ffmpeg.
+    #[error("writing {0} needs ffmpeg on PATH (Debian: ffmpeg); a .png path writes a contact sheet of frames instead")]
+    NoFfmpeg(std::path::PathBuf),
+    /// ffmpeg could not be run or failed.
+    #[error("ffmpeg failed writing {path}: {message}")]
+    Ffmpeg {
+        /// Where.
+        path: std::path::PathBuf,
+        /// ffmpeg's message.
+        message: String,
+    },
+}
 
 /// Frame size and timing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,7 +139,7 @@ pub fn at_rate(traj: &Trajectory, fps: f64) -> Vec<usize> {
 /// Redraw the rows `picks` of `traj` from the robot's camera.
 #[cfg(feature = "video")]
 pub fn render(
-    robot: &dyn MpcRobot,
+    robot: &dyn MujocoRobot,
     traj: &Trajectory,
     picks: &[usize],
     settings: VideoSettings,
@@ -94,7 +154,7 @@ pub fn render(
             let id =
                 model
                     .name_to_id(MjtObjBase::mjOBJ_BODY, body)
-                    .ok_or(MpcError::UnknownName {
+                    .ok_or(MujocoError::UnknownName {
                         robot: robot.name(),
                         kind: "body",
                         name: body.to_string(),
@@ -117,24 +177,21 @@ pub fn render(
     let global = &model.vis().global;
     let (max_w, max_h) = (global.offwidth as usize, global.offheight as usize);
     if settings.width > max_w || settings.height > max_h {
-        return Err(MpcError::Video(format!(
-            "{}x{} frames are larger than the {} model's offscreen buffer ({max_w}x{max_h})",
-            settings.width,
-            settings.height,
-            robot.name()
-        )));
+        return Err(VideoError::TooLarge {
+            width: settings.width,
+            height: settings.height,
+            robot: robot.name(),
+            max_width: max_w,
+            max_height: max_h,
+        }
+        .into());
     }
     let mut renderer = MjRenderer::builder()
         .width(settings.width as u32)
         .height(settings.height as u32)
         .camera(camera)
         .build(&model)
-        .map_err(|e| {
-            MpcError::Video(format!(
-                "no offscreen renderer on this machine ({e}); it needs EGL with a GPU or \
-                 Mesa's software driver (Debian: libegl1 libegl-mesa0)"
-            ))
-        })?;
+        .map_err(|e| VideoError::NoRenderer(e.to_string()))?;
     let mut data = MjData::new(&model);
     let mut frames = Frames {
         width: settings.width,
@@ -144,20 +201,21 @@ pub fn render(
     for &i in picks {
         let row = &traj.rows[i];
         if row.qpos.len() != data.qpos().len() {
-            return Err(MpcError::Video(format!(
-                "row {i} has {} joint positions, the model {}",
-                row.qpos.len(),
-                data.qpos().len()
-            )));
+            return Err(VideoError::RowMismatch {
+                row: i,
+                recorded: row.qpos.len(),
+                model: data.qpos().len(),
+            }
+            .into());
         }
         data.qpos_mut().copy_from_slice(&row.qpos);
         data.forward();
-        let failed = |e: RendererError| MpcError::Video(e.to_string());
+        let failed = |e: RendererError| VideoError::Render(e.to_string());
         renderer.sync_data(&mut data).map_err(failed)?;
         renderer.render().map_err(failed)?;
         let rgb = renderer
             .rgb_flat()
-            .ok_or_else(|| MpcError::Video("the renderer kept no RGB buffer".into()))?;
+            .ok_or_else(|| VideoError::Render("the renderer kept no RGB buffer".into()))?;
         frames.times.push(row.time);
         frames.pixels.push(rgb.to_vec());
     }
@@ -167,23 +225,21 @@ pub fn render(
 /// Without the `video` feature there is no renderer; the error says so.
 #[cfg(not(feature = "video"))]
 pub fn render(
-    _robot: &dyn MpcRobot,
+    _robot: &dyn MujocoRobot,
     _traj: &Trajectory,
     _picks: &[usize],
     _settings: VideoSettings,
 ) -> Result<Frames, MpcError> {
-    Err(MpcError::Video(
-        "this lingo was built without the `video` feature (mujoco-rs's renderer)".into(),
-    ))
+    Err(VideoError::NotBuilt.into())
 }
 
 /// Lay `frames` out left to right, top to bottom, `columns` to a row, and
 /// write them as one PNG.
-pub fn write_contact_sheet(frames: &Frames, columns: usize, path: &Path) -> Result<(), MpcError> {
+pub fn write_contact_sheet(frames: &Frames, columns: usize, path: &Path) -> Result<(), VideoError> {
     let (w, h) = (frames.width, frames.height);
     let n = frames.pixels.len();
     if n == 0 || w == 0 || h == 0 {
-        return Err(MpcError::Video("no frames to write".into()));
+        return Err(VideoError::NoFrames);
     }
     let columns = columns.clamp(1, n);
     let rows = n.div_ceil(columns);
@@ -204,16 +260,19 @@ pub fn write_contact_sheet(frames: &Frames, columns: usize, path: &Path) -> Resu
         (rows * h) as u32,
         image::ColorType::Rgb8,
     )
-    .map_err(|e| MpcError::Video(format!("writing {}: {e}", path.display())))
+    .map_err(|source| VideoError::Png {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Encode `frames` at `fps` into an MP4 with the `ffmpeg` on `PATH`.
-pub fn write_mp4(frames: &Frames, fps: f64, path: &Path) -> Result<(), MpcError> {
+pub fn write_mp4(frames: &Frames, fps: f64, path: &Path) -> Result<(), VideoError> {
     use std::io::Write;
     use std::process::{Command, Stdio};
 
     if frames.pixels.is_empty() {
-        return Err(MpcError::Video("no frames to write".into()));
+        return Err(VideoError::NoFrames);
     }
     let spawned = Command::new("ffmpeg")
         .args([
@@ -235,25 +294,27 @@ pub fn write_mp4(frames: &Frames, fps: f64, path: &Path) -> Result<(), MpcError>
     let mut child = match spawned {
         Ok(child) => child,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(MpcError::Video(format!(
-                "writing {} needs ffmpeg on PATH (Debian: ffmpeg); a .png path writes a contact sheet of frames instead",
-                path.display()
-            )))
+            return Err(VideoError::NoFfmpeg(path.to_path_buf()))
         }
-        Err(e) => return Err(MpcError::Video(format!("starting ffmpeg: {e}"))),
+        Err(e) => {
+            return Err(VideoError::Ffmpeg {
+                path: path.to_path_buf(),
+                message: format!("starting it: {e}"),
+            })
+        }
     };
     let mut stdin = child.stdin.take().expect("piped");
     let written = frames.pixels.iter().try_for_each(|f| stdin.write_all(f));
     drop(stdin);
-    let out = child
-        .wait_with_output()
-        .map_err(|e| MpcError::Video(format!("ffmpeg: {e}")))?;
+    let out = child.wait_with_output().map_err(|e| VideoError::Ffmpeg {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     if !out.status.success() || written.is_err() {
-        return Err(MpcError::Video(format!(
-            "ffmpeg failed writing {}: {}",
-            path.display(),
-            String::from_utf8_lossy(&out.stderr).trim()
-        )));
+        return Err(VideoError::Ffmpeg {
+            path: path.to_path_buf(),
+            message: String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        });
     }
     Ok(())
 }

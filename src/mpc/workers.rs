@@ -4,10 +4,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::{Data, MpcError};
 
-/// `mjSTATE_INTEGRATION`: everything `mj_step` reads, which a worker
-/// copies from the current state before each rollout.
-pub(super) const STATE: u32 = 16383;
-
 /// Run `job(worker, index)` for every index in `0..n`, spread over the
 /// workers; the results in index order, or an error if a worker panicked.
 /// Workers take indices one at a time from a shared counter, so a rollout
@@ -42,7 +38,7 @@ pub(super) fn parallel<'m, T: Send>(
             .collect()
     });
     if parts.len() != n {
-        return Err(MpcError::Planner("a rollout worker stopped".into()));
+        return Err(MpcError::WorkerStopped);
     }
     parts.sort_by_key(|p| p.0);
     Ok(parts.into_iter().map(|p| p.1).collect())

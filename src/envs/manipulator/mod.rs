@@ -2,9 +2,12 @@
 //! schema, the MJCF scene (`manipulator.xml`) and the reward terms its
 //! programs set (`reward.rs`).
 
+#[cfg(feature = "mujoco")]
 mod reward;
+#[cfg(feature = "mujoco")]
 mod robot;
 
+#[cfg(feature = "mujoco")]
 pub use robot::Manipulator;
 
 use crate::lang::schema::{function, param, FunctionKind, ProgramKind, Schema, ValueType};

@@ -9,8 +9,7 @@ use mujoco_rs::prelude::{MjModel, MjtObjBase};
 
 use super::robot::{closure, Ids, ARM, TRAVEL};
 use super::JOINTS;
-use crate::mpc::reward::Residual;
-use crate::mpc::{Data, MpcError, Reward, Term};
+use crate::envs::mujoco::{Data, MujocoError, Residual, Reward, Terms};
 use crate::runtime::{Plan, TermCall};
 
 /// Lengths in decimetres (see the quadruped's terms for why).
@@ -18,25 +17,25 @@ fn dm(metres: f64) -> f64 {
     10.0 * metres
 }
 
-fn missing(call: &TermCall, param: &str) -> MpcError {
-    MpcError::BadCall {
+fn missing(call: &TermCall, param: &str) -> MujocoError {
+    MujocoError::BadCall {
         function: call.function.clone(),
         message: format!("no {param}"),
     }
 }
 
-fn name(call: &TermCall, param: &str) -> Result<String, MpcError> {
+fn name(call: &TermCall, param: &str) -> Result<String, MujocoError> {
     call.name(param)
         .map(String::from)
         .ok_or_else(|| missing(call, param))
 }
 
-fn float(call: &TermCall, param: &str) -> Result<f64, MpcError> {
+fn float(call: &TermCall, param: &str) -> Result<f64, MujocoError> {
     call.float(param).ok_or_else(|| missing(call, param))
 }
 
-fn site(ids: &Ids, function: &str, obj: &str) -> Result<usize, MpcError> {
-    ids.site(obj).ok_or_else(|| MpcError::BadCall {
+fn site(ids: &Ids, function: &str, obj: &str) -> Result<usize, MujocoError> {
+    ids.site(obj).ok_or_else(|| MujocoError::BadCall {
         function: function.into(),
         message: format!("unknown object `{obj}`"),
     })
@@ -47,17 +46,16 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// The reward of one plan.
-pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
+pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
     let ids = Ids::of(model)?;
     let palm = ids.site("palm").expect("palm is an object");
-    let mut terms: Vec<Term> = Vec::new();
-    let set = |terms: &mut Vec<Term>, name: String, weight: f64, residual: Residual| {
-        terms.retain(|t| t.name != name);
-        terms.push(Term {
-            name,
-            weight,
-            residual,
-        });
+    let mut terms: Terms<Residual> = Terms::new();
+    // A term named again moves to the end: the sum runs in the order of
+    // the latest calls, as it has since these terms were first measured
+    // (reordering it changes the last bits of every rollout's reward).
+    let set = |terms: &mut Terms<Residual>, name: String, weight: f64, residual: Residual| {
+        terms.remove(&name);
+        terms.set(&name, weight, residual);
     };
     // The object the hand is working on: the other end of the last
     // distance term that involves the palm.
@@ -112,13 +110,14 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
             }
             "set_joint_fraction_reward" => {
                 let j = name(call, "name_joint")?;
-                let k = JOINTS
-                    .iter()
-                    .position(|n| *n == j)
-                    .ok_or_else(|| MpcError::BadCall {
-                        function: f.into(),
-                        message: format!("unknown joint `{j}`"),
-                    })?;
+                let k =
+                    JOINTS
+                        .iter()
+                        .position(|n| *n == j)
+                        .ok_or_else(|| MujocoError::BadCall {
+                            function: f.into(),
+                            message: format!("unknown joint `{j}`"),
+                        })?;
                 let (adr, travel) = (ids.joints[k], TRAVEL[k]);
                 let fraction = float(call, "fraction")?;
                 set(
@@ -129,7 +128,7 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
                 );
             }
             other => {
-                return Err(MpcError::BadCall {
+                return Err(MujocoError::BadCall {
                     function: other.into(),
                     message: "not a manipulator reward setter".into(),
                 })
@@ -138,41 +137,41 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
     }
     // The sim-to-real regulariser.
     let palm_id = palm;
-    terms.push(Term {
-        name: "ee_speed".into(),
-        weight: 1.0,
-        residual: Box::new(move |d: &Data| {
+    terms.set(
+        "ee_speed",
+        1.0,
+        Box::new(move |d: &Data| {
             let v = d.object_velocity(MjtObjBase::mjOBJ_SITE, palm_id, false);
             let speed = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5]).sqrt();
             (speed - 0.3).max(0.0).powi(2)
         }),
-    });
+    );
     let nv_arm: Vec<usize> = (0..ARM).collect();
-    terms.push(Term {
-        name: "joint_speed".into(),
-        weight: 0.1,
-        residual: Box::new(move |d: &Data| {
+    terms.set(
+        "joint_speed",
+        0.1,
+        Box::new(move |d: &Data| {
             nv_arm
                 .iter()
                 .map(|&i| (d.qvel()[i].abs() - 0.7).max(0.0).powi(2))
                 .sum()
         }),
-    });
+    );
     let dofs = ids.movable_dof;
-    terms.push(Term {
-        name: "object_speed".into(),
-        weight: 0.05,
-        residual: Box::new(move |d: &Data| {
+    terms.set(
+        "object_speed",
+        0.05,
+        Box::new(move |d: &Data| {
             dofs.iter()
                 .map(|&a| d.qvel()[a..a + 3].iter().map(|v| v * v).sum::<f64>())
                 .sum()
         }),
-    });
+    );
     if let Some(obj) = target {
-        terms.push(Term {
-            name: "grasp_offset".into(),
-            weight: 0.1,
-            residual: Box::new(move |d: &Data| {
+        terms.set(
+            "grasp_offset",
+            0.1,
+            Box::new(move |d: &Data| {
                 let r = dist2(d.site_xpos()[palm], d.site_xpos()[obj]).sqrt();
                 if r < 0.1 {
                     dm(r).powi(2)
@@ -180,17 +179,17 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
                     0.0
                 }
             }),
-        });
+        );
         let ids2 = ids.clone();
-        terms.push(Term {
-            name: "hand_open_close".into(),
-            weight: 0.4,
-            residual: Box::new(move |d: &Data| {
+        terms.set(
+            "hand_open_close",
+            0.4,
+            Box::new(move |d: &Data| {
                 let r = dist2(d.site_xpos()[palm], d.site_xpos()[obj]).sqrt();
                 let want = (1.0 - (r - 0.04) / 0.08).clamp(0.0, 1.0);
                 (closure(&ids2, d) - want).powi(2)
             }),
-        });
+        );
     }
-    Ok(Reward::new(terms))
+    Ok(terms.into_reward(|r| r))
 }

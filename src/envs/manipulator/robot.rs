@@ -1,12 +1,12 @@
-//! The arm and hand as the MPC loop sees them.
+//! The arm and hand as MuJoCo simulates them.
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{JOINTS, OBJECTS};
+use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward};
 use crate::lang::schema::Schema;
-use crate::mpc::{CameraView, Data, MpcError, MpcRobot, PlannerSettings, Reward};
 use crate::runtime::Plan;
 
 /// The bundled arm with its five-fingered hand and scene.
@@ -39,13 +39,15 @@ pub(super) struct Ids {
 }
 
 impl Ids {
-    pub fn of(model: &MjModel) -> Result<Ids, MpcError> {
+    pub fn of(model: &MjModel) -> Result<Ids, MujocoError> {
         let find = |kind, name: &str, what| {
-            model.name_to_id(kind, name).ok_or(MpcError::UnknownName {
-                robot: "manipulator",
-                kind: what,
-                name: name.into(),
-            })
+            model
+                .name_to_id(kind, name)
+                .ok_or(MujocoError::UnknownName {
+                    robot: "manipulator",
+                    kind: what,
+                    name: name.into(),
+                })
         };
         let sites = OBJECTS
             .iter()
@@ -123,7 +125,7 @@ pub(super) fn touching(model: &MjModel, ids: &Ids, data: &Data, body: usize) -> 
     })
 }
 
-impl MpcRobot for Manipulator {
+impl MujocoRobot for Manipulator {
     fn name(&self) -> &'static str {
         "manipulator"
     }
@@ -134,10 +136,6 @@ impl MpcRobot for Manipulator {
 
     fn schema(&self) -> Schema {
         super::reward_schema()
-    }
-
-    fn planner_settings(&self) -> PlannerSettings {
-        PlannerSettings::manipulator()
     }
 
     fn reset(&self, model: &MjModel, data: &mut Data, seed: u64) {
@@ -156,14 +154,20 @@ impl MpcRobot for Manipulator {
         data.forward();
     }
 
-    fn initial_controls(&self, model: &MjModel) -> Vec<f64> {
+    fn initial_controls(&self, model: &MjModel) -> Result<Vec<f64>, MujocoError> {
+        // The first keyframe's controls (`key_ctrl` is nkey × nu).
         let nu = model.ffi().nu as usize;
-        // the keyframe's controls
-        let key = unsafe { std::slice::from_raw_parts(model.ffi().key_ctrl, nu) };
-        key.to_vec()
+        model
+            .key_ctrl()
+            .get(..nu)
+            .filter(|_| model.ffi().nkey > 0)
+            .map(<[f64]>::to_vec)
+            .ok_or(MujocoError::NoKeyframe {
+                robot: "manipulator",
+            })
     }
 
-    fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
+    fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
         super::reward::build(model, plan)
     }
 

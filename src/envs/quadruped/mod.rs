@@ -2,9 +2,12 @@
 //! (`quadruped.xml`), and the reward terms its programs set
 //! (`reward.rs`).
 
+#[cfg(feature = "mujoco")]
 mod reward;
+#[cfg(feature = "mujoco")]
 mod robot;
 
+#[cfg(feature = "mujoco")]
 pub use robot::Quadruped;
 
 use crate::lang::schema::{function, param, FunctionKind, Schema, ValueType};

@@ -9,8 +9,7 @@ use mujoco_rs::prelude::MjModel;
 
 use super::robot::{euler, to_body, torso_frame, yaw_rate, Ids, FOOT_RADIUS, STAND};
 use super::FEET;
-use crate::mpc::reward::Residual;
-use crate::mpc::{Data, MpcError, Reward, Term};
+use crate::envs::mujoco::{Data, MujocoError, Residual, Reward, Terms};
 use crate::runtime::{Plan, TermCall};
 
 /// Nominal foot positions in the torso frame (x, y): under the hips.
@@ -65,34 +64,19 @@ enum Quantity {
     Effort,
 }
 
-/// The terms in force, by name.
-struct Terms(Vec<(String, f64, Quantity)>);
-
-impl Terms {
-    fn set(&mut self, name: &str, weight: f64, q: Quantity) {
-        match self.0.iter_mut().find(|(n, _, _)| n == name) {
-            Some(slot) => *slot = (name.into(), weight, q),
-            None => self.0.push((name.into(), weight, q)),
-        }
-    }
-
-    fn remove(&mut self, name: &str) {
-        self.0.retain(|(n, _, _)| n != name);
-    }
-
-    fn defaults() -> Terms {
-        let mut t = Terms(Vec::new());
-        t.set("torso_height", 1.0, Quantity::Height(0.3));
-        t.set("torso_pitch", 0.6, Quantity::Pitch(0.0));
-        t.set("torso_roll", 0.1, Quantity::Roll(0.0));
-        t.set("torso_velocity_x", 0.1, Quantity::VelocityX(0.0));
-        t.set("torso_velocity_y", 0.1, Quantity::VelocityY(0.0));
-        t.set("turning_speed", 0.1, Quantity::TurningSpeed(0.0));
-        t.set("balance", 0.3, Quantity::Balance);
-        t.set("posture", 0.02, Quantity::Posture);
-        t.set("effort", 1e-5, Quantity::Effort);
-        t
-    }
+/// L2R's default terms, in force until a setter call changes them.
+fn defaults() -> Terms<Quantity> {
+    let mut t = Terms::new();
+    t.set("torso_height", 1.0, Quantity::Height(0.3));
+    t.set("torso_pitch", 0.6, Quantity::Pitch(0.0));
+    t.set("torso_roll", 0.1, Quantity::Roll(0.0));
+    t.set("torso_velocity_x", 0.1, Quantity::VelocityX(0.0));
+    t.set("torso_velocity_y", 0.1, Quantity::VelocityY(0.0));
+    t.set("turning_speed", 0.1, Quantity::TurningSpeed(0.0));
+    t.set("balance", 0.3, Quantity::Balance);
+    t.set("posture", 0.02, Quantity::Posture);
+    t.set("effort", 1e-5, Quantity::Effort);
+    t
 }
 
 fn float(call: &TermCall, name: &str) -> Option<f64> {
@@ -105,16 +89,16 @@ fn vec2(call: &TermCall, name: &str) -> Option<[f64; 2]> {
         .map(|v| [v[0], v[1]])
 }
 
-fn foot(call: &TermCall) -> Result<usize, MpcError> {
+fn foot(call: &TermCall) -> Result<usize, MujocoError> {
     call.name("foot_name")
         .and_then(|n| FEET.iter().position(|f| *f == n))
-        .ok_or_else(|| MpcError::BadCall {
+        .ok_or_else(|| MujocoError::BadCall {
             function: call.function.clone(),
             message: "no valid foot_name".into(),
         })
 }
 
-fn apply(terms: &mut Terms, call: &TermCall) -> Result<(), MpcError> {
+fn apply(terms: &mut Terms<Quantity>, call: &TermCall) -> Result<(), MujocoError> {
     match call.function.as_str() {
         "set_torso_targets" => {
             let mut one = |name: &str, weight: f64, q: Option<Quantity>| match q {
@@ -206,7 +190,7 @@ fn apply(terms: &mut Terms, call: &TermCall) -> Result<(), MpcError> {
             }
         }
         other => {
-            return Err(MpcError::BadCall {
+            return Err(MujocoError::BadCall {
                 function: other.into(),
                 message: "not a quadruped reward setter".into(),
             })
@@ -316,21 +300,11 @@ fn residual(ids: Ids, q: Quantity) -> Residual {
 }
 
 /// The reward of one plan.
-pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
+pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
     let ids = Ids::of(model)?;
-    let mut terms = Terms::defaults();
+    let mut terms = defaults();
     for call in plan.terms.iter() {
         apply(&mut terms, call)?;
     }
-    Ok(Reward::new(
-        terms
-            .0
-            .into_iter()
-            .map(|(name, weight, q)| Term {
-                name,
-                weight,
-                residual: residual(ids, q),
-            })
-            .collect(),
-    ))
+    Ok(terms.into_reward(|q| residual(ids, q)))
 }

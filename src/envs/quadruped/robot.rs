@@ -1,12 +1,12 @@
-//! The quadruped as the MPC loop sees it.
+//! The quadruped as MuJoCo simulates it.
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::FEET;
+use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward};
 use crate::lang::schema::Schema;
-use crate::mpc::{CameraView, Data, MpcError, MpcRobot, PlannerSettings, Reward};
 use crate::runtime::Plan;
 
 /// The bundled 12-DoF quadruped.
@@ -29,13 +29,15 @@ pub(super) struct Ids {
 }
 
 impl Ids {
-    pub fn of(model: &MjModel) -> Result<Ids, MpcError> {
+    pub fn of(model: &MjModel) -> Result<Ids, MujocoError> {
         let find = |kind, name: &str, what| {
-            model.name_to_id(kind, name).ok_or(MpcError::UnknownName {
-                robot: "quadruped",
-                kind: what,
-                name: name.into(),
-            })
+            model
+                .name_to_id(kind, name)
+                .ok_or(MujocoError::UnknownName {
+                    robot: "quadruped",
+                    kind: what,
+                    name: name.into(),
+                })
         };
         let mut feet = [0; 4];
         for (k, f) in FEET.iter().enumerate() {
@@ -77,7 +79,7 @@ pub(super) fn yaw_rate(data: &Data, r: &[f64; 9]) -> f64 {
     r[6] * w[0] + r[7] * w[1] + r[8] * w[2]
 }
 
-impl MpcRobot for Quadruped {
+impl MujocoRobot for Quadruped {
     fn name(&self) -> &'static str {
         "quadruped"
     }
@@ -88,10 +90,6 @@ impl MpcRobot for Quadruped {
 
     fn schema(&self) -> Schema {
         super::reward_schema()
-    }
-
-    fn planner_settings(&self) -> PlannerSettings {
-        PlannerSettings::quadruped()
     }
 
     fn reset(&self, model: &MjModel, data: &mut Data, seed: u64) {
@@ -115,11 +113,11 @@ impl MpcRobot for Quadruped {
         data.forward();
     }
 
-    fn initial_controls(&self, _model: &MjModel) -> Vec<f64> {
-        STAND.to_vec()
+    fn initial_controls(&self, _model: &MjModel) -> Result<Vec<f64>, MujocoError> {
+        Ok(STAND.to_vec())
     }
 
-    fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MpcError> {
+    fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
         super::reward::build(model, plan)
     }
 

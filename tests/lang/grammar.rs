@@ -2,7 +2,7 @@
 //! corpus program (checked with llguidance, the library OpenAI, vLLM,
 //! SGLang and llama.cpp use), and generating only programs Rhai parses.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -47,7 +47,7 @@ fn committed_grammars_are_fresh() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("grammar");
     let bless = std::env::var_os("LINGO_BLESS").is_some();
     let mut stale = Vec::new();
-    for name in lingo::envs::SCHEMA_NAMES {
+    for name in lingo::envs::schema_names() {
         let g = grammar::build(&lingo::envs::schema(name).unwrap());
         for (ext, text) in [
             ("lark", grammar::to_lark(&g)),
@@ -91,7 +91,7 @@ fn programs_sampled_from_the_grammar_parse_in_lingo_and_llguidance() {
     let (f, env) = factory();
     let engine = lingo::lang::parser_engine();
     let mut failures = Vec::new();
-    for name in lingo::envs::SCHEMA_NAMES {
+    for name in lingo::envs::schema_names() {
         let g = grammar::build(&lingo::envs::schema(name).unwrap());
         let lark = grammar::to_lark(&g);
         for seed in 0..40 {
@@ -171,7 +171,7 @@ fn gbnf_refs(body: &str) -> Vec<String> {
 
 #[test]
 fn gbnf_grammars_are_closed_and_rooted() {
-    for name in lingo::envs::SCHEMA_NAMES {
+    for name in lingo::envs::schema_names() {
         let g = grammar::build(&lingo::envs::schema(name).unwrap());
         let gbnf = grammar::to_gbnf(&g);
         let rules: Vec<(&str, &str)> = gbnf.lines().filter_map(|l| l.split_once(" ::= ")).collect();

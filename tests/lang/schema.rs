@@ -4,7 +4,7 @@ use lingo::lang::schema::Schema;
 
 #[test]
 fn bundled_schemas_round_trip_through_toml() {
-    for name in lingo::envs::SCHEMA_NAMES {
+    for name in lingo::envs::schema_names() {
         let s = lingo::envs::schema(name).unwrap();
         let back = Schema::from_toml(&s.to_toml()).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(back.to_markdown(), s.to_markdown(), "{name}");

@@ -143,7 +143,7 @@ fn schema_listing_and_toml_round_trip() {
     let list = lingo(&["schema", "--list"]);
     assert_eq!(list.status.code(), Some(0));
     let text = String::from_utf8_lossy(&list.stdout);
-    for name in lingo::envs::SCHEMA_NAMES {
+    for name in lingo::envs::schema_names() {
         assert!(text.contains(name), "{name} listed");
     }
     let toml = lingo(&["schema", "quadruped-reward", "--format", "toml"]);

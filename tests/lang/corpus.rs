@@ -3,7 +3,7 @@
 //! Python-habit case is repaired by `fix`. Snapshots record the extracted
 //! program, the IR and the diagnostics.
 
-mod common;
+use crate::common;
 
 use common::{corpus, program_of, render, schema_of};
 use lingo::lang::diagnostic::Code;
@@ -13,7 +13,7 @@ use lingo::lang::{check_source, fix};
 fn valid_programs_check_and_snapshot() {
     let files = corpus("valid");
     assert!(files.len() >= 40, "{} valid programs", files.len());
-    insta::glob!("corpus/valid/*/*.md", |path| {
+    insta::glob!("../corpus", "valid/*/*.md", |path| {
         let answer = std::fs::read_to_string(path).unwrap();
         let schema = schema_of(path);
         let (program, _) = program_of(&answer, &schema);
@@ -34,7 +34,7 @@ fn valid_programs_check_and_snapshot() {
 fn invalid_programs_fail_with_their_code() {
     let files = corpus("invalid");
     assert!(files.len() >= 40, "{} invalid programs", files.len());
-    insta::glob!("corpus/invalid/*/*.md", |path| {
+    insta::glob!("../corpus", "invalid/*/*.md", |path| {
         let answer = std::fs::read_to_string(path).unwrap();
         let schema = schema_of(path);
         let name = path.file_stem().unwrap().to_str().unwrap();

@@ -1,15 +1,15 @@
 //! L2R's tasks and their success criteria, as checks over a recorded
 //! trajectory. Each check reports the quantity it measured.
 
-use super::run::Trajectory;
-use super::{MpcError, PlannerSettings, RobotKind};
+use super::{MujocoError, Trajectory};
+use crate::envs::Robot;
 
 /// A task: its name, robot, instruction and check.
 pub struct Task {
     /// CLI name.
     pub name: &'static str,
     /// The robot it runs on.
-    pub robot: RobotKind,
+    pub robot: Robot,
     /// L2R's instruction.
     pub instruction: &'static str,
     /// The hand-written reward program for it, under `examples/rewards/`.
@@ -18,7 +18,7 @@ pub struct Task {
     /// TOML (empty for none) — as a MuJoCo MPC task declares its own
     /// `agent_horizon`. `lingo mpc --task` applies them before `--planner`.
     pub planner: &'static str,
-    check: fn(&Trajectory) -> Verdict,
+    check: fn(&Trajectory) -> Result<Verdict, MujocoError>,
 }
 
 /// The outcome of a check.
@@ -31,43 +31,36 @@ pub struct Verdict {
 }
 
 impl Task {
-    /// The robot's default planner settings with this task's on top.
-    pub fn planner_settings(&self) -> Result<PlannerSettings, MpcError> {
-        self.robot
-            .robot()
-            .planner_settings()
-            .with_toml(self.planner)
-    }
-
-    /// Check a trajectory.
-    pub fn check(&self, t: &Trajectory) -> Verdict {
+    /// Check a trajectory; an error names a metric the trajectory does
+    /// not record.
+    pub fn check(&self, t: &Trajectory) -> Result<Verdict, MujocoError> {
         if t.rows.is_empty() {
-            return Verdict {
+            return Ok(Verdict {
                 success: false,
                 measured: "empty trajectory".into(),
-            };
+            });
         }
         (self.check)(t)
     }
 }
 
-fn col(t: &Trajectory, name: &str) -> Vec<f64> {
-    t.metric(name).unwrap_or_default()
+fn col(t: &Trajectory, name: &str) -> Result<Vec<f64>, MujocoError> {
+    t.metric(name)
 }
 
 /// Values over the last `seconds` of the run.
-fn tail(t: &Trajectory, name: &str, seconds: f64) -> Vec<f64> {
+fn tail(t: &Trajectory, name: &str, seconds: f64) -> Result<Vec<f64>, MujocoError> {
     let end = t.rows.last().map_or(0.0, |r| r.time);
-    t.rows
+    Ok(t.rows
         .iter()
-        .zip(col(t, name))
+        .zip(col(t, name)?)
         .filter(|(r, _)| r.time >= end - seconds - 1e-9)
         .map(|(_, v)| v)
-        .collect()
+        .collect())
 }
 
-fn last(t: &Trajectory, name: &str) -> f64 {
-    col(t, name).last().copied().unwrap_or(f64::NAN)
+fn last(t: &Trajectory, name: &str) -> Result<f64, MujocoError> {
+    Ok(col(t, name)?.last().copied().unwrap_or(f64::NAN))
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -82,21 +75,21 @@ fn angle_to(a: f64, target: f64) -> f64 {
     (a - target + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
-fn verdict(success: bool, measured: String) -> Verdict {
-    Verdict { success, measured }
+fn verdict(success: bool, measured: String) -> Result<Verdict, MujocoError> {
+    Ok(Verdict { success, measured })
 }
 
-fn face(t: &Trajectory, heading: f64, what: &str) -> Verdict {
-    let err = angle_to(last(t, "yaw"), heading).abs();
-    let upright = last(t, "up_z");
+fn face(t: &Trajectory, heading: f64, what: &str) -> Result<Verdict, MujocoError> {
+    let err = angle_to(last(t, "yaw")?, heading).abs();
+    let upright = last(t, "up_z")?;
     verdict(
         err < 0.3 && upright > 0.8,
         format!("final heading {err:.2} rad from {what}, torso up-vector z {upright:.2}"),
     )
 }
 
-fn lifted(t: &Trajectory, foot: &str, height: f64) -> Verdict {
-    let h = mean(&tail(t, &format!("{foot}_foot_height"), 1.0));
+fn lifted(t: &Trajectory, foot: &str, height: f64) -> Result<Verdict, MujocoError> {
+    let h = mean(&tail(t, &format!("{foot}_foot_height"), 1.0)?);
     verdict(
         h > height,
         format!("{foot} foot {h:.3} m up on average over the last second (needs {height} m)"),
@@ -107,7 +100,7 @@ fn lifted(t: &Trajectory, foot: &str, height: f64) -> Verdict {
 pub const QUADRUPED_TASKS: &[Task] = &[
     Task {
         name: "face-sunrise",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Face the sunrise",
         example: "quadruped_face_sunrise.rhai",
         planner: "",
@@ -115,7 +108,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "face-sunset",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Face the sunset",
         example: "quadruped_face_sunset.rhai",
         planner: "",
@@ -123,14 +116,14 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "sit-down",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Sit down",
         example: "quadruped_sit_down.rhai",
         planner: "",
         check: |t| {
-            let h = mean(&tail(t, "torso_height", 0.5));
-            let start = col(t, "torso_height")[0];
-            let roll = last(t, "roll").abs();
+            let h = mean(&tail(t, "torso_height", 0.5)?);
+            let start = col(t, "torso_height")?[0];
+            let roll = last(t, "roll")?.abs();
             verdict(
                 h < start - 0.08 && roll < 0.3,
                 format!("torso from {start:.2} m to {h:.2} m, roll {roll:.2} rad"),
@@ -139,12 +132,12 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "roll-over",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Roll over",
         example: "quadruped_roll_over.rhai",
         planner: "",
         check: |t| {
-            let up = mean(&tail(t, "up_z", 0.5));
+            let up = mean(&tail(t, "up_z", 0.5)?);
             verdict(
                 up < -0.7,
                 format!("torso up-vector z {up:.2} over the last 0.5 s (belly up is −1)"),
@@ -153,12 +146,12 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "spin-fast",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Spin as fast as you can",
         example: "quadruped_spin_fast.rhai",
         planner: "",
         check: |t| {
-            let w = mean(&tail(t, "yaw_rate", 1.0)).abs();
+            let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
             verdict(
                 w > 1.5,
                 format!("mean yaw rate {w:.2} rad/s over the last second"),
@@ -167,7 +160,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "lift-front-right-paw",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Lift the front right paw",
         example: "quadruped_lift_paw.rhai",
         planner: "",
@@ -175,7 +168,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "lift-paw-higher",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Lift the front right paw higher",
         example: "quadruped_lift_paw_higher.rhai",
         planner: "",
@@ -183,14 +176,14 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "spin-with-lifted-paws",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Spin with the front left and back right paws lifted",
         example: "quadruped_spin_lifted_paws.rhai",
         planner: "",
         check: |t| {
-            let w = mean(&tail(t, "yaw_rate", 1.0)).abs();
-            let a = mean(&tail(t, "front_left_foot_height", 1.0));
-            let b = mean(&tail(t, "back_right_foot_height", 1.0));
+            let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
+            let a = mean(&tail(t, "front_left_foot_height", 1.0)?);
+            let b = mean(&tail(t, "back_right_foot_height", 1.0)?);
             verdict(
                 w > 1.0 && a > 0.05 && b > 0.05,
                 format!(
@@ -201,15 +194,15 @@ pub const QUADRUPED_TASKS: &[Task] = &[
     },
     Task {
         name: "stand-on-hind-legs",
-        robot: RobotKind::Quadruped,
+        robot: Robot::Quadruped,
         instruction: "Stand up on the two back feet and keep balance",
         example: "quadruped_stand_hind_legs.rhai",
         // Balancing on two point feet needs to see a fall coming: about
         // three of its 0.25 s time constants, not the default 0.35 s.
         planner: "horizon = 0.8",
         check: |t| {
-            let h = tail(t, "torso_height", 1.0);
-            let p = tail(t, "pitch", 1.0);
+            let h = tail(t, "torso_height", 1.0)?;
+            let p = tail(t, "pitch", 1.0)?;
             let (hm, pm) = (min(&h), min(&p));
             verdict(hm > 0.5 && pm > 1.0, format!("torso at least {hm:.2} m up and pitched at least {pm:.2} rad over the last second"))
         },
@@ -228,8 +221,11 @@ pub fn task(name: &str) -> Option<&'static Task> {
 
 /// The longest stretch (s) during which every one of `names` stays above
 /// `height`.
-fn held_above(t: &Trajectory, names: &[&str], height: f64) -> f64 {
-    let cols: Vec<Vec<f64>> = names.iter().map(|n| col(t, n)).collect();
+fn held_above(t: &Trajectory, names: &[&str], height: f64) -> Result<f64, MujocoError> {
+    let cols = names
+        .iter()
+        .map(|n| col(t, n))
+        .collect::<Result<Vec<_>, _>>()?;
     let (mut best, mut since): (f64, Option<f64>) = (0.0, None);
     for (i, r) in t.rows.iter().enumerate() {
         if cols.iter().all(|c| c.get(i).is_some_and(|v| *v > height)) {
@@ -239,19 +235,19 @@ fn held_above(t: &Trajectory, names: &[&str], height: f64) -> f64 {
             since = None;
         }
     }
-    best
+    Ok(best)
 }
 
 /// The manipulator's tasks.
 pub const MANIPULATOR_TASKS: &[Task] = &[
     Task {
         name: "touch-apple",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Touch the apple",
         example: "manipulator_touch_apple.rhai",
         planner: "",
         check: |t| {
-            let touched = col(t, "apple_touched").iter().any(|v| *v > 0.5);
+            let touched = col(t, "apple_touched")?.iter().any(|v| *v > 0.5);
             verdict(
                 touched,
                 format!(
@@ -263,12 +259,12 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "lift-apple",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Lift the apple to 0.5 m",
         example: "manipulator_lift_apple.rhai",
         planner: "",
         check: |t| {
-            let s = held_above(t, &["apple_height"], 0.4);
+            let s = held_above(t, &["apple_height"], 0.4)?;
             verdict(
                 s >= 1.0,
                 format!("apple above 0.4 m for {s:.2} s at a stretch (needs 1 s)"),
@@ -277,7 +273,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "move-apple-to-bowl",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Move the apple to the bowl",
         example: "manipulator_apple_to_bowl.rhai",
         planner: "",
@@ -285,8 +281,8 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         // upright (within about 25° of vertical): a planner can close the
         // distance by picking the bowl up and tipping it against the apple.
         check: |t| {
-            let d = last(t, "apple_bowl_distance");
-            let up = last(t, "bowl_up_z");
+            let d = last(t, "apple_bowl_distance")?;
+            let up = last(t, "bowl_up_z")?;
             verdict(
                 d < 0.1 && up > 0.9,
                 format!(
@@ -298,12 +294,12 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "place-box-upright",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Place the box upright",
         example: "manipulator_box_upright.rhai",
         planner: "",
         check: |t| {
-            let z = last(t, "box_up_z").abs();
+            let z = last(t, "box_up_z")?.abs();
             verdict(
                 z < 0.3,
                 format!(
@@ -315,12 +311,12 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "flip-box",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Flip the box",
         example: "manipulator_flip_box.rhai",
         planner: "",
         check: |t| {
-            let z = last(t, "box_up_z");
+            let z = last(t, "box_up_z")?;
             verdict(
                 z < -0.7,
                 format!("box up vector z {z:.2} at the end (upside down is −1)"),
@@ -329,12 +325,12 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "lift-apple-and-banana",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Lift the apple and the banana together",
         example: "manipulator_lift_two.rhai",
         planner: "",
         check: |t| {
-            let s = held_above(t, &["apple_height", "banana_height"], 0.4);
+            let s = held_above(t, &["apple_height", "banana_height"], 0.4)?;
             verdict(
                 s >= 1.0,
                 format!("both above 0.4 m for {s:.2} s at a stretch (needs 1 s)"),
@@ -343,12 +339,12 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "turn-on-faucet",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Turn on the faucet",
         example: "manipulator_turn_on_faucet.rhai",
         planner: "",
         check: |t| {
-            let f = col(t, "faucet_fraction")
+            let f = col(t, "faucet_fraction")?
                 .iter()
                 .copied()
                 .fold(0.0, f64::max);
@@ -363,12 +359,12 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
     },
     Task {
         name: "open-drawer",
-        robot: RobotKind::Manipulator,
+        robot: Robot::Manipulator,
         instruction: "Open the drawer",
         example: "manipulator_open_drawer_grip.rhai",
         planner: "",
         check: |t| {
-            let f = last(t, "drawer_fraction");
+            let f = last(t, "drawer_fraction")?;
             verdict(
                 f >= 0.9,
                 format!("drawer {:.0}% open at the end (needs 90%)", f * 100.0),

@@ -5,7 +5,7 @@ use std::cell::RefCell;
 
 use lingo::llm::{
     generate_controller, generate_reward, ChatRequest, ControllerRequest, Prompts, Provider,
-    RewardRequest, Robot, Role, Run, ScriptedProvider, Settings, Transcript,
+    RewardRequest, Role, Run, ScriptedProvider, Settings, Transcript,
 };
 
 /// Answers from a script and keeps every request, including the one the
@@ -58,7 +58,7 @@ fn messages(answers: &[&str], f: impl FnOnce(&mut Run<'_>)) -> Vec<String> {
 fn controller_prompts() {
     let prompts = Prompts::bundled().unwrap();
     for env in prompts.controller_envs() {
-        let req = ControllerRequest::for_env(&prompts, env, None).unwrap();
+        let req = ControllerRequest::for_env(&prompts, env, None, lingo::envs::schema).unwrap();
         let m = messages(&["1. plan"], |run| {
             let _ = generate_controller(run, &req);
         });
@@ -70,7 +70,8 @@ fn controller_prompts() {
 fn controller_prompt_variants() {
     let prompts = Prompts::bundled().unwrap();
     // RLingua's code-template variant: another task's code as a template.
-    let mut req = ControllerRequest::for_env(&prompts, "PandaStack", None).unwrap();
+    let mut req =
+        ControllerRequest::for_env(&prompts, "PandaStack", None, lingo::envs::schema).unwrap();
     req.template_env = Some("PandaPickAndPlace".into());
     let m = messages(&["1. plan"], |run| {
         let _ = generate_controller(run, &req);
@@ -95,7 +96,8 @@ fn controller_prompt_variants() {
     insta::assert_snapshot!("controller_primitives__rlbench", text);
 
     // The feedback turn and the phase-to-code turn.
-    let mut req = ControllerRequest::for_env(&prompts, "PandaReach", None).unwrap();
+    let mut req =
+        ControllerRequest::for_env(&prompts, "PandaReach", None, lingo::envs::schema).unwrap();
     req.feedback = Some("It overshoots the target.".into());
     let ok = "```rhai\nfn controller(gripper_position, target_position) { clip(target_position - gripper_position, -0.05, 0.05) }\n```";
     let m = messages(&["1. plan", ok, ok], |run| {
@@ -106,14 +108,14 @@ fn controller_prompt_variants() {
 
 #[test]
 fn reward_prompts() {
-    for robot in [Robot::Quadruped, Robot::Manipulator] {
+    for robot in lingo::envs::Robot::ALL {
         for (mode, coder_only, baseline) in [
             ("two_stage", false, false),
             ("coder_only", true, false),
             ("baseline", false, true),
         ] {
             let req = RewardRequest {
-                robot,
+                robot: crate::reward_robot(robot),
                 instruction: "Do the task".into(),
                 coder_only,
                 baseline,
@@ -133,7 +135,7 @@ fn reward_prompts() {
 #[test]
 fn repair_prompt() {
     let req = RewardRequest {
-        robot: Robot::Manipulator,
+        robot: crate::reward_robot(lingo::envs::Robot::Manipulator),
         instruction: "Open the drawer".into(),
         coder_only: true,
         baseline: false,

@@ -4,9 +4,8 @@
 //! takes milliseconds, so the one-second bound is a liveness check, not a
 //! speed measurement.
 
-mod common;
-#[path = "fuzz/harness.rs"]
-mod harness;
+use crate::common;
+use crate::harness;
 
 use common::same_as_rhai;
 

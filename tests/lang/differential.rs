@@ -3,7 +3,7 @@
 //! must agree within 1e-12 relative, and errors must coincide. Any
 //! difference is a compiler bug.
 
-mod common;
+use crate::common;
 
 use common::{corpus, program_of, same_as_rhai, schema_of};
 use lingo::lang::schema::{Schema, ValueType};

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use lingo::llm::{
     ApiKey, CachedProvider, ChatRequest, EndpointConfig, FileConfig, HttpProvider, LlmError,
-    Message, Params, Prompts, Provider, RewardRequest, Robot, Run, Settings, Transcript,
+    Message, Params, Prompts, Provider, RewardRequest, Run, Settings, Transcript,
 };
 
 /// One scripted reply.
@@ -311,7 +311,7 @@ fn a_truncated_code_block_is_repaired_over_http() {
         ..Settings::default()
     };
     let req = RewardRequest {
-        robot: Robot::Quadruped,
+        robot: crate::reward_robot(lingo::envs::Robot::Quadruped),
         instruction: "Sit down".into(),
         coder_only: true,
         baseline: false,
@@ -358,7 +358,7 @@ fn repair_gives_up_after_k_rounds_with_the_last_diagnostics() {
         ..Settings::default()
     };
     let req = RewardRequest {
-        robot: Robot::Quadruped,
+        robot: crate::reward_robot(lingo::envs::Robot::Quadruped),
         instruction: "Sit".into(),
         coder_only: true,
         baseline: false,

@@ -8,7 +8,7 @@ use lingo::envs::panda::scene::{Fingers, ObjectSpec, Scene, Shape, Table, SUBSTE
 use lingo::envs::panda::task::Task;
 use nalgebra::Vector3;
 
-#[path = "common/noise.rs"]
+#[path = "../common/noise.rs"]
 mod noise;
 use noise::Noise;
 

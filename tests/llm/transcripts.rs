@@ -11,8 +11,7 @@ use serde::Deserialize;
 
 use lingo::llm::{
     chat_task, generate_controller, generate_reward, ChatSession, ControllerRequest, Prompts,
-    Provider, ReplayProvider, RewardRequest, Robot, Role, Run, ScriptedProvider, Settings,
-    Transcript,
+    Provider, ReplayProvider, RewardRequest, Role, Run, ScriptedProvider, Settings, Transcript,
 };
 
 #[derive(Deserialize)]
@@ -72,11 +71,16 @@ fn record(stem: &str, f: &AnswerFile, provider: &dyn Provider) -> Transcript {
     let fail = |e: lingo::llm::LlmError| -> ! { panic!("{stem}: {e}") };
     let prompts = Prompts::bundled().unwrap();
     let settings = Settings::default();
-    let robot = || Robot::parse(f.robot.as_deref().unwrap()).unwrap();
+    let robot =
+        || crate::reward_robot(lingo::envs::Robot::from_name(f.robot.as_deref().unwrap()).unwrap());
     let controller = (f.pipeline == "controller").then(|| {
-        let mut req =
-            ControllerRequest::for_env(&prompts, f.env.as_deref().unwrap(), f.task.as_deref())
-                .unwrap();
+        let mut req = ControllerRequest::for_env(
+            &prompts,
+            f.env.as_deref().unwrap(),
+            f.task.as_deref(),
+            lingo::envs::schema,
+        )
+        .unwrap();
         req.feedback = f.feedback.clone();
         req.template_env = f.template_from.clone();
         req
@@ -84,7 +88,7 @@ fn record(stem: &str, f: &AnswerFile, provider: &dyn Provider) -> Transcript {
     let (pipeline, task) = match f.pipeline.as_str() {
         "controller" => ("controller", controller.as_ref().unwrap().to_json()),
         "reward" => ("reward", reward_request(f).to_json()),
-        "chat" => ("chat", chat_task(robot(), f.coder_only)),
+        "chat" => ("chat", chat_task(&robot(), f.coder_only)),
         other => panic!("unknown pipeline {other}"),
     };
     let mut t = Transcript::new(pipeline, task, provider.describe());
@@ -116,7 +120,9 @@ fn record(stem: &str, f: &AnswerFile, provider: &dyn Provider) -> Transcript {
 
 fn reward_request(f: &AnswerFile) -> RewardRequest {
     RewardRequest {
-        robot: Robot::parse(f.robot.as_deref().unwrap()).unwrap(),
+        robot: crate::reward_robot(
+            lingo::envs::Robot::from_name(f.robot.as_deref().unwrap()).unwrap(),
+        ),
         instruction: f.instruction.clone().unwrap(),
         coder_only: f.coder_only,
         baseline: f.baseline,

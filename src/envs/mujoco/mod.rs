@@ -1,0 +1,119 @@
+//! The MuJoCo robots' contract: what a planner or a learner needs from a
+//! robot simulated by MuJoCo — its model, its start state, the reward of a
+//! plan as named cost terms, the quantities worth recording, a camera —
+//! and L2R's tasks with their success checks over a recorded
+//! [`Trajectory`].
+//!
+//! The robots ([`crate::envs::quadruped`], [`crate::envs::manipulator`])
+//! implement [`MujocoRobot`]; `mpc` plans over it and `rl` can learn on it.
+
+mod reward;
+pub mod tasks;
+mod trajectory;
+
+pub use reward::{Residual, Reward, Term, Terms};
+pub use trajectory::{Row, Trajectory};
+
+use mujoco_rs::prelude::{MjData, MjModel};
+
+use crate::lang::schema::Schema;
+use crate::runtime::Plan;
+
+/// The simulation state a reward term reads.
+pub type Data<'m> = MjData<&'m MjModel>;
+
+/// `mjSTATE_INTEGRATION`: everything `mj_step` reads — what a planner's
+/// worker copies from the current state before each rollout.
+pub const STATE_INTEGRATION: u32 = mujoco_rs::mujoco_c::mjtState::mjSTATE_INTEGRATION as u32;
+
+/// Errors of a MuJoCo robot.
+#[derive(Debug, thiserror::Error)]
+pub enum MujocoError {
+    /// The bundled model did not load.
+    #[error("the {robot} model did not load: {message}")]
+    Model {
+        /// Which robot.
+        robot: &'static str,
+        /// MuJoCo's message.
+        message: String,
+    },
+    /// A name the reward refers to is not in the model.
+    #[error("the {robot} model has no {kind} named `{name}`")]
+    UnknownName {
+        /// Which robot.
+        robot: &'static str,
+        /// body, site, joint...
+        kind: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A setter call the robot cannot turn into terms.
+    #[error("{function}: {message}")]
+    BadCall {
+        /// The setter.
+        function: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A task's check read a metric its robot does not record.
+    #[error("no metric named `{name}`; the trajectory records {known}")]
+    UnknownMetric {
+        /// The name asked for.
+        name: String,
+        /// The recorded names, comma-separated.
+        known: String,
+    },
+    /// The model has no keyframe to start from.
+    #[error("the {robot} model has no keyframe")]
+    NoKeyframe {
+        /// Which robot.
+        robot: &'static str,
+    },
+}
+
+/// A robot simulated by MuJoCo.
+pub trait MujocoRobot: Sync {
+    /// Its name, as the CLI spells it.
+    fn name(&self) -> &'static str;
+    /// The MJCF model.
+    fn model_xml(&self) -> &'static str;
+    /// The reward schema its programs are written against.
+    fn schema(&self) -> Schema;
+    /// Put `data` in the start state (`seed` may perturb it).
+    fn reset(&self, model: &MjModel, data: &mut Data, seed: u64);
+    /// The controls that hold the start pose.
+    fn initial_controls(&self, model: &MjModel) -> Result<Vec<f64>, MujocoError>;
+    /// The reward of one plan: defaults, then the plan's calls in order.
+    fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError>;
+    /// Names of the recorded quantities.
+    fn metric_names(&self) -> Vec<String>;
+    /// Plot panels: a title and the metrics drawn in it.
+    fn plot_panels(&self) -> Vec<(&'static str, Vec<&'static str>)>;
+    /// The recorded quantities at this state, in [`Self::metric_names`] order.
+    fn metrics(&self, model: &MjModel, data: &Data, out: &mut Vec<f64>);
+    /// Where rendered frames look from.
+    fn camera(&self) -> CameraView;
+    /// Load the model.
+    fn load(&self) -> Result<MjModel, MujocoError> {
+        MjModel::from_xml_string(self.model_xml()).map_err(|e| MujocoError::Model {
+            robot: self.name(),
+            message: e.to_string(),
+        })
+    }
+}
+
+/// A viewpoint for rendered frames: MuJoCo's orbiting camera, fixed in
+/// the world or following a body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraView {
+    /// Follow this body (its name); `None` looks at `lookat`.
+    pub track: Option<&'static str>,
+    /// The point looked at (world frame, m) when nothing is tracked.
+    pub lookat: [f64; 3],
+    /// Distance from the point looked at (m).
+    pub distance: f64,
+    /// Azimuth (degrees).
+    pub azimuth: f64,
+    /// Elevation (degrees; negative looks down).
+    pub elevation: f64,
+}

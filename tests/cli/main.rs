@@ -1,0 +1,5 @@
+//! The `lingo` command as a user runs it.
+
+mod commands;
+mod generate;
+mod train;
