@@ -3,13 +3,13 @@
 
 use std::ops::ControlFlow;
 
-use lingo::envs::panda::env::{ControlMode, Observation, PandaEnv, RewardType};
+use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::Task;
 use lingo::rl::config::{Algo, Mixing, TrainConfig};
 use lingo::rl::point::PointEnv;
-use lingo::rl::teacher::{ControllerTeacher, Teacher, TeacherError};
+use lingo::rl::teacher::{Teacher, TeacherError};
 use lingo::rl::trainer::{evaluate_with, Event, Stopped, EVAL_SEED_BASE};
-use lingo::rl::Trainer;
+use lingo::rl::{Env, Observation, Trainer};
 use lingo::runtime::Controller;
 
 fn small(algo: Algo, steps: u64) -> TrainConfig {
@@ -156,7 +156,7 @@ fn imitating_successes_needs_per_episode_mixing() {
     cfg.rlingua.imitate_successes = true;
     cfg.rlingua.mixing = Mixing::Step;
     let err = cfg.validate().unwrap_err();
-    assert!(err.contains("--mix episode"), "{err}");
+    assert!(err.to_string().contains("--mix episode"), "{err}");
 }
 
 #[test]
@@ -405,7 +405,7 @@ fn a_lingo_controller_returning_nan_is_reported_and_training_goes_on() {
         if gripper_position[2] > 0.1 { d * 0.0 / 0.0 } else { clip(d, -0.05, 0.05) }
     }";
     let c = Controller::compile(source, &schema).unwrap();
-    let mut teacher = ControllerTeacher::new(Task::Reach, c);
+    let mut teacher = lingo::rl::panda::teacher(Task::Reach, c).unwrap();
     let mut env = PandaEnv::new(Task::Reach, RewardType::Sparse, ControlMode::EndEffector);
     let mut cfg = small(Algo::Rlingua, 120);
     cfg.rlingua.p_llm = 1.0;
@@ -445,4 +445,51 @@ fn clip_q_bounds_the_targets_by_the_envs_rewards_and_discount() {
     cfg.rlingua.clip_q = false;
     let t = Trainer::new(cfg, &env).unwrap();
     assert_eq!(t.agent().q_bounds, [f32::NEG_INFINITY, f32::INFINITY]);
+}
+
+/// The seam between MPC and RL: a MuJoCo robot under a bundled reward
+/// program is an `rl::Env`, and TD3 trains on it (no learning target: a
+/// few hundred steps prove the parts fit).
+#[test]
+fn td3_runs_on_the_quadruped_under_a_bundled_reward_program() {
+    use lingo::envs::Robot;
+    use lingo::rl::mujoco::MujocoEnv;
+    let robot = Robot::Quadruped.simulation();
+    let model = robot.load().unwrap();
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/rewards/quadruped_face_sunrise.rhai"
+    ))
+    .unwrap();
+    let plans = lingo::runtime::RewardProgram::compile(&src, &robot.schema())
+        .unwrap()
+        .run()
+        .unwrap()
+        .plans;
+    let mut env = MujocoEnv::new(robot, &model, &plans[0])
+        .unwrap()
+        .with_episode_steps(50);
+    assert_eq!(env.action_dim(), 12);
+    assert_eq!(env.observation_dim(), 19 + 18);
+    let mut cfg = TrainConfig::for_algo(Algo::Td3);
+    cfg.steps = 300;
+    cfg.eval_every = 150;
+    cfg.eval_episodes = 1;
+    cfg.learning_starts = 100;
+    cfg.buffer_size = 1_000;
+    cfg.td3.hidden = vec![32, 32];
+    let mut t = Trainer::new(cfg.clone(), &env).unwrap();
+    assert_eq!(t.run(&mut env, None, &mut go).unwrap(), Stopped::Finished);
+    assert_eq!(t.env_steps(), 300);
+    assert_eq!(t.counters().env_failures, 0);
+    assert!(t.counters().updates >= 150, "{:?}", t.counters());
+    assert_eq!(t.history().len(), 3);
+    for p in t.history() {
+        assert!(p.mean_return.is_finite() && p.mean_return <= 0.0, "{p:?}");
+        assert_eq!(p.mean_length, 50.0);
+    }
+    // Relabelling needs goals, and this env has none.
+    cfg.her = true;
+    let err = Trainer::new(cfg, &env).unwrap_err();
+    assert!(err.to_string().contains("HER"), "{err}");
 }

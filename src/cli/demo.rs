@@ -298,7 +298,6 @@ fn guided_learning() -> Result<()> {
     use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
     use lingo::envs::panda::task::Task;
     use lingo::rl::config::{Algo, TrainConfig};
-    use lingo::rl::teacher::ControllerTeacher;
     use lingo::rl::Trainer;
     let schema = lingo::envs::schema("panda-reach").expect("bundled");
     let src = CONTROLLERS
@@ -306,7 +305,7 @@ fn guided_learning() -> Result<()> {
         .find(|c| c.1 == "panda-reach")
         .expect("a bundled Reach controller")
         .2;
-    let mut teacher = ControllerTeacher::new(Task::Reach, Controller::compile(src, &schema)?);
+    let mut teacher = lingo::rl::panda::teacher(Task::Reach, Controller::compile(src, &schema)?)?;
     let mut env = PandaEnv::new(Task::Reach, RewardType::Sparse, ControlMode::EndEffector);
     let mut cfg = TrainConfig::for_algo(Algo::RlinguaPlus);
     cfg.td3.hidden = vec![64, 64];

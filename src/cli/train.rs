@@ -12,9 +12,11 @@ use serde::{Deserialize, Serialize};
 
 use super::args::{AlgoArg, TrainArgs, TrainKnobs};
 use super::plot::{draw_bands, draw_time_series, Band, Panel};
+use lingo::envs::panda::binding::PandaBinding;
 use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::Task;
 use lingo::rl::config::{Algo, TrainConfig};
+use lingo::rl::experiment;
 use lingo::rl::teacher::{ControllerTeacher, Teacher};
 use lingo::rl::trainer::{evaluate_with, EvalPoint, Event, Stopped};
 use lingo::rl::Trainer;
@@ -77,13 +79,7 @@ fn make_env(task: Task, dense: bool) -> PandaEnv {
 /// The training configuration for `algo` on `task` with the command
 /// line's changes.
 fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConfig> {
-    let mut cfg = TrainConfig::for_algo(algo);
-    // On Slide the warm start's DAgger rounds cost most of the clone's
-    // success (0.00-0.03 at 10k-15k steps against 0.43-0.60 without them,
-    // BENCHMARKS.md), so they are off there unless asked for.
-    if task == Task::Slide {
-        cfg.rlingua.dagger_rounds = 0;
-    }
+    let mut cfg = TrainConfig::for_env(algo, task.env_name())?;
     cfg.steps = steps;
     cfg.seed = seed;
     cfg.eval_every = k.eval_every;
@@ -183,11 +179,11 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
 }
 
 /// Check and compile a controller for `task`; diagnostics go to stderr.
-fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher> {
+fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher<PandaBinding>> {
     let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
     let checked = super::checked_program(path, &schema)?;
     let c = Controller::from_program(checked.program, &schema)?;
-    Ok(ControllerTeacher::new(task, c))
+    Ok(lingo::rl::panda::teacher(task, c)?)
 }
 
 pub fn train(a: &TrainArgs) -> Result<ExitCode> {
@@ -314,7 +310,7 @@ fn write_meta(out: &Path, task: Task, algo: Algo, dense: bool, cfg: &TrainConfig
 fn run_one(
     t: &mut Trainer,
     env: &mut PandaEnv,
-    teacher: Option<&mut ControllerTeacher>,
+    teacher: Option<&mut ControllerTeacher<PandaBinding>>,
     out: &Path,
     verbose: bool,
 ) -> Result<Stopped> {
@@ -501,7 +497,6 @@ pub fn eval(checkpoint: &Path, episodes: usize, controller: Option<&Path>) -> Re
 }
 
 /// One run's (step, evaluation success) points.
-type Curve = Vec<(u64, f64)>;
 
 /// `lingo experiment sample-efficiency`.
 pub struct Experiment<'a> {
@@ -526,7 +521,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         controller_alone.success,
         x.knobs.eval_episodes * 2
     );
-    let mut curves: Vec<(String, Vec<Curve>)> = Vec::new();
+    let mut curves: Vec<(String, Vec<experiment::Curve>)> = Vec::new();
     for &algo in x.algos {
         let algo: Algo = algo.into();
         let mut runs = Vec::new();
@@ -554,7 +549,16 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         }
         curves.push((algo.name().to_string(), runs));
     }
-    let table = summary_table(&curves, controller_alone.success, x);
+    let table = experiment::summary_table(
+        &experiment::Setup {
+            env: x.env,
+            seeds: x.seeds,
+            eval_episodes: x.knobs.eval_episodes,
+            eval_every: x.knobs.eval_every,
+        },
+        &curves,
+        controller_alone.success,
+    );
     std::fs::write(x.out.join("table.md"), &table)?;
     print!("{table}");
     // Runs read back from longer experiments may go past `--steps`.
@@ -564,35 +568,22 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         .max()
         .unwrap_or(0)
         .max(x.steps) as f64;
-    let bands: Vec<Band> = curves
-        .iter()
-        .map(|(name, runs)| Band {
-            name: name.clone(),
-            // A mark the warm start ran past shares the start's
-            // evaluations: it is drawn at the start, not before it, so the
-            // line never runs backwards.
-            points: aligned(runs, x.knobs.eval_every)
-                .into_iter()
-                .scan(0u64, |x, (s, v)| {
-                    *x = s.max(*x);
-                    Some((*x as f64, mean(&v), min(&v), max(&v)))
-                })
-                .collect(),
-        })
-        .chain(std::iter::once(Band {
+    let bands: Vec<Band> = experiment::bands(&curves, x.knobs.eval_every)
+        .into_iter()
+        .chain(std::iter::once(experiment::Band {
             name: "controller alone".into(),
             points: [0.0, last_step]
                 .iter()
                 .map(|&s| {
-                    (
-                        s,
-                        controller_alone.success,
-                        controller_alone.success,
-                        controller_alone.success,
-                    )
+                    let c = controller_alone.success;
+                    (s, c, c, c)
                 })
                 .collect(),
         }))
+        .map(|b| Band {
+            name: b.name,
+            points: b.points,
+        })
         .collect();
     draw_bands(
         &x.out.join("sample_efficiency.png"),
@@ -611,93 +602,9 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// A table column: its step and one success rate per run.
-type Column = (u64, Vec<f64>);
-
-/// Evaluation points by column: the start (each run's first evaluation,
-/// after any warm start), then one per mark k·`every`, holding each run's
-/// first evaluation at or past the mark. A warm start that ends past a
-/// mark makes its first evaluation both the start and that mark's, so runs
-/// whose warm starts end either side of a mark still line up.
-fn aligned(runs: &[Curve], every: u64) -> Vec<Column> {
-    let every = every.max(1);
-    let Some(first_steps) = runs
-        .iter()
-        .map(|r| r.first().map(|p| p.0))
-        .collect::<Option<Vec<u64>>>()
-    else {
-        return Vec::new();
-    };
-    let start = first_steps.iter().copied().min().unwrap_or(0);
-    let mut columns = vec![(start, runs.iter().map(|r| r[0].1).collect::<Vec<f64>>())];
-    let mut marks: std::collections::BTreeMap<u64, Vec<f64>> = Default::default();
-    for run in runs {
-        let mut seen = std::collections::BTreeSet::new();
-        for &(step, success) in run {
-            let mark = step / every * every;
-            if mark > 0 && seen.insert(mark) {
-                marks.entry(mark).or_default().push(success);
-            }
-        }
-    }
-    columns.extend(marks);
-    columns
-}
-
-fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len().max(1) as f64
-}
-
-fn min(v: &[f64]) -> f64 {
-    v.iter().copied().fold(f64::INFINITY, f64::min)
-}
-
-fn max(v: &[f64]) -> f64 {
-    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-}
-
-fn summary_table(curves: &[(String, Vec<Curve>)], controller: f64, x: &Experiment) -> String {
-    let mut s = format!(
-        "{} — mean evaluation success over {} seeds ({} episodes each; min–max in brackets); controller alone {:.2}\n\n",
-        x.env, x.seeds, x.knobs.eval_episodes, controller
-    );
-    let per_algo: Vec<(&str, Vec<Column>)> = curves
-        .iter()
-        .map(|(name, runs)| (name.as_str(), aligned(runs, x.knobs.eval_every)))
-        .collect();
-    // Columns: the start (after any warm start), then every mark any
-    // algorithm reached; an algorithm that stopped earlier shows "–".
-    let marks: std::collections::BTreeSet<u64> = per_algo
-        .iter()
-        .flat_map(|(_, cols)| cols.iter().skip(1).map(|c| c.0))
-        .collect();
-    s.push_str("| algorithm | start |");
-    for mark in &marks {
-        s.push_str(&format!(" {}k |", *mark as f64 / 1000.0));
-    }
-    s.push_str("\n|---|");
-    s.push_str(&"---:|".repeat(marks.len() + 1));
-    s.push('\n');
-    let cell = |v: &[f64]| format!(" {:.2} [{:.2}–{:.2}] |", mean(v), min(v), max(v));
-    for (name, cols) in &per_algo {
-        s.push_str(&format!("| {name} |"));
-        if let Some((_, v)) = cols.first() {
-            s.push_str(&cell(v));
-        }
-        for mark in &marks {
-            match cols.iter().skip(1).find(|c| c.0 == *mark) {
-                Some((_, v)) => s.push_str(&cell(v)),
-                None => s.push_str(" – |"),
-            }
-        }
-        s.push('\n');
-    }
-    s
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{aligned, config, Algo, Task, TrainKnobs};
+    use super::{config, Algo, Task, TrainKnobs};
     use clap::Parser;
 
     #[derive(Parser)]
@@ -720,21 +627,5 @@ mod tests {
         assert_eq!(rounds(Task::PickAndPlace, &[]), 2);
         assert_eq!(rounds(Task::Slide, &[]), 0);
         assert_eq!(rounds(Task::Slide, &["--dagger-rounds", "2"]), 2);
-    }
-
-    #[test]
-    fn runs_line_up_by_mark_whichever_side_of_it_their_warm_start_ends() {
-        // One warm start ended past the 5k mark, the other just before it.
-        let past = vec![(5263, 0.6), (10043, 0.7)];
-        let before = vec![(4494, 0.5), (5014, 0.6), (10040, 0.8)];
-        let cols = aligned(&[past, before], 5000);
-        assert_eq!(
-            cols,
-            [
-                (4494, vec![0.6, 0.5]),
-                (5000, vec![0.6, 0.6]),
-                (10000, vec![0.7, 0.8])
-            ]
-        );
     }
 }

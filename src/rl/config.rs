@@ -294,72 +294,146 @@ impl TrainConfig {
         cfg
     }
 
+    /// Defaults for `algo` on the env named `env`: [`Self::for_algo`]
+    /// with the env's row of [`ENV_DEFAULTS`] on top.
+    ///
+    /// ```
+    /// use lingo::rl::config::{Algo, TrainConfig};
+    /// let slide = TrainConfig::for_env(Algo::RlinguaPlus, "PandaSlide").unwrap();
+    /// assert_eq!(slide.rlingua.dagger_rounds, 0);
+    /// let push = TrainConfig::for_env(Algo::RlinguaPlus, "PandaPush").unwrap();
+    /// assert_eq!(push.rlingua.dagger_rounds, 2);
+    /// ```
+    pub fn for_env(algo: Algo, env: &str) -> Result<Self, ConfigError> {
+        let cfg = Self::for_algo(algo);
+        match ENV_DEFAULTS.iter().find(|(name, _)| *name == env) {
+            Some((_, toml)) => cfg.with_toml(toml),
+            None => Ok(cfg),
+        }
+    }
+
+    /// These settings with the fields a TOML document sets replaced (any
+    /// subset, tables merged: `rlingua.dagger_rounds = 0` keeps the other
+    /// RLingua fields), then validated.
+    ///
+    /// ```
+    /// use lingo::rl::config::{Algo, TrainConfig};
+    /// let cfg = TrainConfig::for_algo(Algo::Td3).with_toml("steps = 500\n[td3]\ngamma = 0.9").unwrap();
+    /// assert_eq!((cfg.steps, cfg.td3.gamma), (500, 0.9));
+    /// assert!(TrainConfig::for_algo(Algo::Td3).with_toml("stepz = 5").is_err());
+    /// ```
+    pub fn with_toml(&self, text: &str) -> Result<Self, ConfigError> {
+        fn merge(into: &mut toml::Table, over: toml::Table) {
+            for (k, v) in over {
+                match (into.get_mut(&k), v) {
+                    (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+                    (_, v) => {
+                        into.insert(k, v);
+                    }
+                }
+            }
+        }
+        let over: toml::Table = toml::from_str(text)?;
+        let mut table = toml::Table::try_from(self)?;
+        merge(&mut table, over);
+        let cfg: Self = table.try_into()?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
     /// Check the values make a run.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         let r = &self.rlingua;
+        let range = |bad: bool, setting, rule| (bad, ConfigError::OutOfRange { setting, rule });
+        let conflict = |bad: bool, why| (bad, ConfigError::Conflict(why));
         let problems = [
-            (self.td3.batch_size == 0, "batch size must be positive"),
-            (
+            range(self.td3.batch_size == 0, "batch size", "positive"),
+            range(
                 self.td3.hidden.contains(&0),
-                "hidden layers must have units",
+                "every hidden layer",
+                "at least one unit",
             ),
-            (
-                self.td3.policy_delay == 0,
-                "policy delay must be at least 1",
-            ),
-            (
-                !(0.0..=1.0).contains(&self.td3.gamma),
-                "gamma must be in [0, 1]",
-            ),
-            (
-                !(0.0..=1.0).contains(&self.td3.tau),
-                "tau must be in [0, 1]",
-            ),
-            (!(0.0..=1.0).contains(&r.p_llm), "p_llm must be in [0, 1]"),
-            (
+            range(self.td3.policy_delay == 0, "policy delay", "at least 1"),
+            range(!(0.0..=1.0).contains(&self.td3.gamma), "gamma", "in [0, 1]"),
+            range(!(0.0..=1.0).contains(&self.td3.tau), "tau", "in [0, 1]"),
+            range(!(0.0..=1.0).contains(&r.p_llm), "p_llm", "in [0, 1]"),
+            range(
                 !(0.0..=1.0).contains(&r.anneal),
-                "the anneal factor must be in [0, 1]",
+                "the anneal factor",
+                "in [0, 1]",
             ),
-            (
+            range(
                 !r.imitation.is_finite() || r.imitation < 0.0,
-                "the imitation weight must be ≥ 0",
+                "the imitation weight",
+                "finite and ≥ 0",
             ),
-            (
+            range(
                 matches!(r.mixing, Mixing::Segment(0)),
-                "segments must be at least one step",
+                "a segment",
+                "at least one step",
             ),
-            (
+            conflict(
                 r.imitate_successes && r.mixing != Mixing::Episode,
                 "imitating successes only needs the controller chosen per episode (--mix episode)",
             ),
-            (
+            conflict(
                 r.residual && self.algo != Algo::RlinguaPlus,
                 "a residual policy (--residual) is an rlingua-plus switch",
             ),
-            (
+            range(
                 !(r.residual_scale > 0.0 && r.residual_scale <= 1.0),
-                "the residual scale must be in (0, 1]",
+                "the residual scale",
+                "in (0, 1]",
             ),
-            (
+            conflict(
                 r.residual_scale != 1.0 && !r.residual,
                 "a residual scale needs a residual policy (--residual true)",
             ),
-            (self.eval_every == 0, "eval-every must be positive"),
-            (
-                self.gradient_steps == 0,
-                "gradient steps must be at least 1",
-            ),
-            (self.buffer_size == 0, "the buffer needs room"),
-            (
+            range(self.eval_every == 0, "eval-every", "positive"),
+            range(self.gradient_steps == 0, "gradient steps", "at least 1"),
+            range(self.buffer_size == 0, "the buffer size", "positive"),
+            range(
                 !self.exploration_noise.is_finite() || self.exploration_noise < 0.0,
-                "exploration noise must be finite and ≥ 0",
+                "exploration noise",
+                "finite and ≥ 0",
             ),
         ];
-        match problems.iter().find(|(bad, _)| *bad) {
-            Some((_, why)) => Err((*why).to_string()),
+        match problems.into_iter().find(|(bad, _)| *bad) {
+            Some((_, e)) => Err(e),
             None => Ok(()),
         }
     }
+}
+
+/// Library policy per env, as TOML over [`TrainConfig::for_algo`]: each
+/// row says why.
+pub const ENV_DEFAULTS: &[(&str, &str)] = &[
+    // On Slide the warm start's DAgger rounds cost most of the clone's
+    // success (0.00-0.03 at 10k-15k steps against 0.43-0.60 without them,
+    // BENCHMARKS.md), so they are off there unless asked for.
+    ("PandaSlide", "[rlingua]\ndagger_rounds = 0"),
+];
+
+/// Why a training configuration cannot make a run.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// A value is out of its range.
+    #[error("{setting} must be {rule}")]
+    OutOfRange {
+        /// The setting.
+        setting: &'static str,
+        /// Its range, in words.
+        rule: &'static str,
+    },
+    /// Two settings contradict each other.
+    #[error("{0}")]
+    Conflict(&'static str),
+    /// A TOML overlay did not parse or set a wrong type.
+    #[error("{0}")]
+    Toml(#[from] toml::de::Error),
+    /// The configuration did not serialise (a bug: it is plain data).
+    #[error("{0}")]
+    Serialize(#[from] toml::ser::Error),
 }
 
 fn unit_scale() -> f32 {
@@ -393,11 +467,15 @@ mod tests {
     fn a_residual_scale_needs_a_residual_policy_and_a_bound_in_0_1() {
         let mut cfg = TrainConfig::for_algo(Algo::RlinguaPlus);
         cfg.rlingua.residual_scale = 0.3;
-        assert!(cfg.validate().unwrap_err().contains("--residual"));
+        assert!(cfg
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("--residual"));
         cfg.rlingua.residual = true;
         assert!(cfg.validate().is_ok());
         cfg.rlingua.residual_scale = 0.0;
-        assert!(cfg.validate().unwrap_err().contains("(0, 1]"));
+        assert!(cfg.validate().unwrap_err().to_string().contains("(0, 1]"));
     }
 
     #[test]

@@ -1,34 +1,92 @@
-//! What the learner needs of an env: a goal env (Gymnasium's
-//! `GoalEnv`, as panda_gym's tasks are), implemented by the Panda tasks
-//! and by [`PointEnv`](super::point::PointEnv).
+//! What the learner needs of an env, in its own types: [`Env`], an
+//! episodic env with actions in [−1, 1], and [`GoalEnv`] on top for
+//! hindsight relabelling (Gymnasium's `GoalEnv`, as panda_gym's tasks
+//! are). The Panda tasks ([`super::panda`]), a MuJoCo robot with a lingo
+//! reward ([`super::mujoco`]) and [`PointEnv`](super::point::PointEnv)
+//! implement them.
 
 use super::replay::GoalReward;
-use crate::envs::panda::env::{EnvError, Observation, PandaEnv, RewardType, Step};
-use crate::envs::panda::task::Task;
 
-/// A goal-conditioned episodic env with actions in [−1, 1].
-pub trait GoalEnv: GoalReward {
+/// What an env shows the learner. A goal env splits off the achieved and
+/// the desired goal; a plain env leaves both empty.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Observation {
+    /// The state part.
+    pub observation: Vec<f64>,
+    /// The achieved goal (empty without goals).
+    pub achieved_goal: Vec<f64>,
+    /// The desired goal (empty without goals).
+    pub desired_goal: Vec<f64>,
+}
+
+/// What a step returns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// The new observation.
+    pub obs: Observation,
+    /// Reward.
+    pub reward: f64,
+    /// The episode ended in the task's terms (solved, or failed for good).
+    pub terminated: bool,
+    /// The time limit was reached.
+    pub truncated: bool,
+    /// The task counts as solved in this state.
+    pub success: bool,
+}
+
+/// Why a step failed. A failed step ends the episode; the learner counts
+/// it and starts the next.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnvError {
+    /// The action has the wrong length or a non-finite component.
+    #[error("bad action: {0}")]
+    Action(String),
+    /// The simulation produced a non-finite state.
+    #[error("the simulation diverged (non-finite state) at step {0}; reset the env")]
+    Diverged(usize),
+    /// `step` before `reset`, or after the episode ended.
+    #[error("the episode is over or not started; call reset")]
+    NotRunning,
+    /// The env's own failure (e.g. a reward program's runtime error).
+    #[error("{0}")]
+    Env(String),
+}
+
+/// An episodic env with actions in [−1, 1].
+pub trait Env {
     /// Action width.
     fn action_dim(&self) -> usize;
-    /// Width of `observation` (without the goals).
+    /// Width of [`Observation::observation`].
     fn observation_dim(&self) -> usize;
-    /// Width of the achieved and of the desired goal.
-    fn goal_dim(&self) -> usize;
+    /// Width of the achieved and of the desired goal (0 without goals).
+    fn goal_dim(&self) -> usize {
+        0
+    }
     /// Start a seeded episode.
     fn reset(&mut self, seed: u64) -> Observation;
     /// Apply one action.
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError>;
-    /// A name for logs (`PandaPickAndPlace`).
+    /// A name for logs and checkpoints (`PandaPickAndPlace`).
     fn name(&self) -> String;
     /// The least and the greatest reward a step can give (bounds of the
     /// return, for clipping the critics' targets).
     fn reward_range(&self) -> (f64, f64);
+    /// The goal reward, for hindsight relabelling: `Some` exactly for a
+    /// [`GoalEnv`].
+    fn goals(&self) -> Option<&dyn GoalReward> {
+        None
+    }
 
     /// Width of the network input.
     fn input_dim(&self) -> usize {
         self.observation_dim() + 2 * self.goal_dim()
     }
 }
+
+/// A goal-conditioned env: its reward is a function of the achieved and
+/// the desired goal, so transitions can be relabelled with other goals
+/// (HER). Implementors return `Some(self)` from [`Env::goals`].
+pub trait GoalEnv: Env + GoalReward {}
 
 /// The network input of an observation: `[achieved, desired, observation]`.
 pub fn input_of(obs: &Observation, out: &mut Vec<f32>) {
@@ -53,49 +111,4 @@ pub fn observation_of(x: &[f32], goal_dim: usize, out: &mut Observation) {
     widen(&x[..goal_dim], &mut out.achieved_goal);
     widen(&x[goal_dim..2 * goal_dim], &mut out.desired_goal);
     widen(&x[2 * goal_dim..], &mut out.observation);
-}
-
-impl GoalReward for PandaEnv {
-    fn reward(&self, achieved: &[f64], desired: &[f64]) -> f64 {
-        self.compute_reward(achieved, desired)
-    }
-
-    fn success(&self, achieved: &[f64], desired: &[f64]) -> bool {
-        Task::distance(achieved, desired) < self.task().threshold()
-    }
-}
-
-impl GoalEnv for PandaEnv {
-    fn action_dim(&self) -> usize {
-        PandaEnv::action_dim(self)
-    }
-
-    fn observation_dim(&self) -> usize {
-        PandaEnv::observation_dim(self)
-    }
-
-    fn goal_dim(&self) -> usize {
-        self.task().goal_dim()
-    }
-
-    fn reset(&mut self, seed: u64) -> Observation {
-        PandaEnv::reset(self, Some(seed)).0
-    }
-
-    fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
-        PandaEnv::step(self, action)
-    }
-
-    fn name(&self) -> String {
-        self.task().env_name().to_string()
-    }
-
-    fn reward_range(&self) -> (f64, f64) {
-        match self.reward_type() {
-            RewardType::Sparse => (-1.0, 0.0),
-            // −distance: unbounded below in principle (an object off the
-            // table), never above 0.
-            RewardType::Dense => (f64::NEG_INFINITY, 0.0),
-        }
-    }
 }

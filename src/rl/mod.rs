@@ -26,15 +26,19 @@ pub mod adam;
 mod checkpoint;
 pub mod config;
 pub mod env;
+pub mod experiment;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 pub mod nn;
 pub mod norm;
+pub mod panda;
 pub mod point;
 pub mod replay;
 pub mod td3;
 pub mod teacher;
 pub mod trainer;
 
-pub use env::GoalEnv;
+pub use env::{Env, EnvError, GoalEnv, Observation, Step};
 pub use trainer::Trainer;
 
 /// Why training could not go on.
@@ -42,7 +46,10 @@ pub use trainer::Trainer;
 pub enum RlError {
     /// A configuration value is out of range.
     #[error("invalid training configuration: {0}")]
-    Config(String),
+    Config(#[from] config::ConfigError),
+    /// The configuration asks for what the env cannot give.
+    #[error("invalid training configuration: {0}")]
+    Unsupported(String),
     /// RLingua without a controller.
     #[error("`{0}` learns from a controller; give one with --controller FILE")]
     NoController(&'static str),

@@ -5,9 +5,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::env::GoalEnv;
+use super::env::{Env, EnvError, GoalEnv, Observation, Step};
 use super::replay::GoalReward;
-use crate::envs::panda::env::{EnvError, Info, Observation, Step};
 
 /// Steps per episode.
 pub const POINT_STEPS: usize = 20;
@@ -20,7 +19,7 @@ pub const POINT_THRESHOLD: f64 = 0.05;
 /// early termination.
 ///
 /// ```
-/// use lingo::rl::{point::PointEnv, GoalEnv};
+/// use lingo::rl::{point::PointEnv, Env};
 /// let mut env = PointEnv::default();
 /// let obs = env.reset(0);
 /// let toward = (obs.desired_goal[0] - obs.observation[0]).signum();
@@ -70,7 +69,7 @@ impl GoalReward for PointEnv {
     }
 }
 
-impl GoalEnv for PointEnv {
+impl Env for PointEnv {
     fn action_dim(&self) -> usize {
         1
     }
@@ -114,9 +113,7 @@ impl GoalEnv for PointEnv {
             reward,
             terminated: false,
             truncated: self.steps >= POINT_STEPS,
-            info: Info {
-                is_success: success,
-            },
+            success,
         })
     }
 
@@ -128,4 +125,10 @@ impl GoalEnv for PointEnv {
         // Point and goal both lie in [−1, 1].
         (-2.0, 0.0)
     }
+
+    fn goals(&self) -> Option<&dyn GoalReward> {
+        Some(self)
+    }
 }
+
+impl GoalEnv for PointEnv {}

@@ -1,10 +1,8 @@
 //! The scripted policy that guides the learner: a compiled lingo
-//! controller (π_LLM in RLingua), or anything else that maps an
-//! observation to an action.
+//! controller (π_LLM in RLingua) seeing the env through a [`Binding`], or
+//! anything else that maps an observation to an action.
 
-use crate::envs::panda::binding::{fill_inputs, to_action};
-use crate::envs::panda::env::Observation;
-use crate::envs::panda::task::Task;
+use super::env::Observation;
 use crate::runtime::{Controller, Inputs, RuntimeError};
 
 /// Why a teacher gave no action this step. The learner falls back to the
@@ -17,6 +15,14 @@ pub enum TeacherError {
     /// The action had a non-finite component.
     #[error("the controller's action {0:?} is not finite")]
     NonFinite(Vec<f64>),
+    /// The controller's action does not fit the env.
+    #[error("the controller gives {given} action components, the env takes {wanted}")]
+    Width {
+        /// Components the controller gives.
+        given: usize,
+        /// Components the env takes.
+        wanted: usize,
+    },
     /// A teacher-specific failure.
     #[error("{0}")]
     Other(String),
@@ -28,23 +34,33 @@ pub trait Teacher {
     fn act(&mut self, obs: &Observation, action: &mut [f64]) -> Result<(), TeacherError>;
 }
 
-/// A lingo controller on a Panda task: observations become the schema's
-/// inputs, its output (metres) becomes the normalised action.
+/// How a controller sees an env: an observation becomes its schema's
+/// inputs, its output becomes the env's action. Each env with a
+/// controller schema provides one (the Panda tasks:
+/// [`PandaBinding`](crate::envs::panda::binding::PandaBinding)).
+pub trait Binding {
+    /// Fill the controller's inputs from an observation.
+    fn fill(&self, obs: &Observation, inputs: &mut Inputs) -> Result<(), RuntimeError>;
+    /// The env action of the controller's output, into `action`.
+    fn action(&self, out: &[f64], action: &mut [f64]) -> Result<(), TeacherError>;
+}
+
+/// A lingo controller as a teacher, through a binding.
 #[derive(Clone, Debug)]
-pub struct ControllerTeacher {
-    task: Task,
+pub struct ControllerTeacher<B> {
+    binding: B,
     controller: Controller,
     inputs: Inputs,
     out: Vec<f64>,
 }
 
-impl ControllerTeacher {
-    /// Wrap a compiled controller for `task`.
-    pub fn new(task: Task, controller: Controller) -> Self {
+impl<B: Binding> ControllerTeacher<B> {
+    /// Wrap a compiled controller seen through `binding`.
+    pub fn new(binding: B, controller: Controller) -> Self {
         let inputs = controller.inputs();
         let out = vec![0.0; controller.output_width()];
         ControllerTeacher {
-            task,
+            binding,
             controller,
             inputs,
             out,
@@ -52,22 +68,14 @@ impl ControllerTeacher {
     }
 }
 
-impl Teacher for ControllerTeacher {
+impl<B: Binding> Teacher for ControllerTeacher<B> {
     fn act(&mut self, obs: &Observation, action: &mut [f64]) -> Result<(), TeacherError> {
-        fill_inputs(self.task, obs, &mut self.inputs)?;
+        self.binding.fill(obs, &mut self.inputs)?;
         self.controller.act(&self.inputs, &mut self.out)?;
-        let a = to_action(self.task, &self.out);
-        if a.len() != action.len() {
-            return Err(TeacherError::Other(format!(
-                "the controller gives {} action components, the env takes {}",
-                a.len(),
-                action.len()
-            )));
+        self.binding.action(&self.out, action)?;
+        if action.iter().any(|v| !v.is_finite()) {
+            return Err(TeacherError::NonFinite(action.to_vec()));
         }
-        if a.iter().any(|v| !v.is_finite()) {
-            return Err(TeacherError::NonFinite(a));
-        }
-        action.copy_from_slice(&a);
         Ok(())
     }
 }

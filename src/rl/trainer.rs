@@ -10,13 +10,12 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::config::{Algo, Mixing, TrainConfig};
-use super::env::{input_of, observation_of, GoalEnv};
+use super::env::{input_of, observation_of, Env, Observation};
 use super::norm::RunningNorm;
 use super::replay::{Batch, GoalReward, ReplayBuffer};
 use super::td3::{Imitation, Td3, UpdateStats};
 use super::teacher::{Teacher, TeacherError};
 use super::RlError;
-use crate::envs::panda::env::Observation;
 use crate::rng::gaussian;
 
 mod warm_start;
@@ -234,8 +233,14 @@ fn episode_seed(seed: u64, k: u64) -> u64 {
 
 impl Trainer {
     /// A fresh run of `cfg` on `env`.
-    pub fn new<E: GoalEnv>(cfg: TrainConfig, env: &E) -> Result<Trainer, RlError> {
-        cfg.validate().map_err(RlError::Config)?;
+    pub fn new<E: Env>(cfg: TrainConfig, env: &E) -> Result<Trainer, RlError> {
+        cfg.validate()?;
+        if cfg.her && env.goals().is_none() {
+            return Err(RlError::Unsupported(format!(
+                "HER relabels goals, and {} has none; turn it off",
+                env.name()
+            )));
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         let (od, ad, gd) = (env.input_dim(), env.action_dim(), env.goal_dim());
         let mut agent = Td3::new(cfg.td3.clone(), od, ad, &mut rng);
@@ -348,7 +353,7 @@ impl Trainer {
     /// (at the start, every `eval_every` steps and at the end) and
     /// checkpoints happen at episode boundaries once their step mark is
     /// passed; `on` is told of each.
-    pub fn run<'t, E: GoalEnv>(
+    pub fn run<'t, E: Env>(
         &mut self,
         env: &mut E,
         mut teacher: Option<&mut (dyn Teacher + 't)>,
@@ -398,8 +403,11 @@ impl Trainer {
         }
     }
 
-    /// One episode, played as `mode` says.
-    fn episode<'t, E: GoalEnv>(
+    /// One episode, played as `mode` says: at each step, who acts
+    /// ([`Self::who_acts`], [`Self::act`]), where the transition goes
+    /// ([`Self::store`]) and whether the networks update
+    /// ([`Self::update`]); then the episode's outcome ([`Self::finish`]).
+    fn episode<'t, E: Env>(
         &mut self,
         env: &mut E,
         mut teacher: Option<&mut (dyn Teacher + 't)>,
@@ -414,66 +422,16 @@ impl Trainer {
         s.label.resize(ad, 0.0);
         s.label32.resize(ad, 0.0);
         s.base.resize(ad, 0.0);
-        let residual = self.cfg.rlingua.residual_on(self.cfg.algo);
         let mut obs = env.reset(seed);
         input_of(&obs, &mut s.x);
         let mut use_teacher = false;
         let mut success = false;
-        let guided = self.cfg.algo.guided();
-        let hold = self.cfg.algo == Algo::RlinguaPlus && self.cfg.rlingua.imitate_successes;
         for t in 0.. {
-            if guided && mode != Rollout::Dagger {
-                use_teacher = mode == Rollout::Demonstrate
-                    || match self.cfg.rlingua.mixing {
-                        Mixing::Step => self.rng.random::<f64>() < self.p_llm,
-                        Mixing::Episode if t == 0 => self.rng.random::<f64>() < self.p_llm,
-                        Mixing::Segment(k) if t % k == 0 => self.rng.random::<f64>() < self.p_llm,
-                        _ => use_teacher,
-                    };
-            }
+            use_teacher = self.who_acts(mode, t, use_teacher);
             if let Some(n) = &mut self.norm {
                 n.update(&s.x);
             }
-            let mut from_teacher = false;
-            if let (true, Some(teacher)) = (use_teacher, teacher.as_deref_mut()) {
-                match teacher.act(&obs, &mut s.action) {
-                    Ok(()) => {
-                        from_teacher = true;
-                        self.counters.controller_steps += 1;
-                    }
-                    Err(e) => self.controller_failed(&e),
-                }
-            }
-            if guided && mode == Rollout::Train {
-                self.p_llm *= self.cfg.rlingua.anneal;
-            }
-            if !from_teacher {
-                s.base.fill(0.0);
-                // When the controller was asked to act and failed, asking
-                // again for a base would fail the same way (and count twice).
-                if let (true, false, Some(teacher)) =
-                    (residual, use_teacher, teacher.as_deref_mut())
-                {
-                    if let Err(e) = teacher.act(&obs, &mut s.base) {
-                        // No base this step: the actor's correction alone.
-                        s.base.fill(0.0);
-                        self.controller_failed(&e);
-                    }
-                }
-                self.actor_action(&mut s);
-            }
-            if let (Rollout::Dagger, Some(teacher)) = (mode, teacher.as_deref_mut()) {
-                // The controller only labels the state; the actor plays.
-                match teacher.act(&obs, &mut s.label) {
-                    Ok(()) => {
-                        for (l, a) in s.label32.iter_mut().zip(&s.label) {
-                            *l = *a as f32;
-                        }
-                        self.labels.push(&s.x, &s.label32, 0.0, &s.x, false);
-                    }
-                    Err(e) => self.controller_failed(&e),
-                }
-            }
+            let from_teacher = self.act(&obs, &mut s, teacher.as_deref_mut(), mode, use_teacher);
             let step = match env.step(&s.action) {
                 Ok(step) => step,
                 Err(_) => {
@@ -484,33 +442,129 @@ impl Trainer {
                 }
             };
             input_of(&step.obs, &mut s.nx);
-            for (d, a) in s.action32.iter_mut().zip(&s.action) {
-                *d = *a as f32;
-            }
-            let reward = step.reward as f32;
-            if from_teacher && hold {
-                s.held
-                    .push(&s.x, &s.action32, reward, &s.nx, step.terminated);
-            } else if from_teacher {
-                self.llm
-                    .push(&s.x, &s.action32, reward, &s.nx, step.terminated);
-            } else {
-                self.rl
-                    .push(&s.x, &s.action32, reward, &s.nx, step.terminated);
-            }
+            self.store(&mut s, from_teacher, step.reward, step.terminated);
             self.env_steps += 1;
-            if mode == Rollout::Train && self.env_steps > self.cfg.learning_starts {
-                for _ in 0..self.cfg.gradient_steps {
-                    self.train_step(env, &mut s, teacher.as_deref_mut())?;
-                }
-            }
+            self.update(env, &mut s, teacher.as_deref_mut(), mode)?;
             if step.terminated || step.truncated {
-                success = step.info.is_success;
+                success = step.success;
                 break;
             }
             obs = step.obs;
             std::mem::swap(&mut s.x, &mut s.nx);
         }
+        self.finish(&mut s, success);
+        self.scratch = s;
+        Ok(())
+    }
+
+    /// Whether the controller acts at step `t` (it did at `t − 1` if
+    /// `previous`): always when demonstrating, never in DAgger, and in
+    /// training with probability p_LLM per step, episode or segment.
+    fn who_acts(&mut self, mode: Rollout, t: usize, previous: bool) -> bool {
+        if !self.cfg.algo.guided() || mode == Rollout::Dagger {
+            return previous;
+        }
+        mode == Rollout::Demonstrate
+            || match self.cfg.rlingua.mixing {
+                Mixing::Step => self.rng.random::<f64>() < self.p_llm,
+                Mixing::Episode if t == 0 => self.rng.random::<f64>() < self.p_llm,
+                Mixing::Segment(k) if t % k == 0 => self.rng.random::<f64>() < self.p_llm,
+                _ => previous,
+            }
+    }
+
+    /// The step's action into `s.action`: the controller's if it is to act
+    /// and can, else the actor's (on the controller's base when residual);
+    /// in DAgger the controller also labels the state. True when the
+    /// controller acted.
+    fn act(
+        &mut self,
+        obs: &Observation,
+        s: &mut Scratch,
+        mut teacher: Option<&mut (dyn Teacher + '_)>,
+        mode: Rollout,
+        use_teacher: bool,
+    ) -> bool {
+        let mut from_teacher = false;
+        if let (true, Some(teacher)) = (use_teacher, teacher.as_deref_mut()) {
+            match teacher.act(obs, &mut s.action) {
+                Ok(()) => {
+                    from_teacher = true;
+                    self.counters.controller_steps += 1;
+                }
+                Err(e) => self.controller_failed(&e),
+            }
+        }
+        if self.cfg.algo.guided() && mode == Rollout::Train {
+            self.p_llm *= self.cfg.rlingua.anneal;
+        }
+        if !from_teacher {
+            s.base.fill(0.0);
+            // When the controller was asked to act and failed, asking
+            // again for a base would fail the same way (and count twice).
+            let residual = self.cfg.rlingua.residual_on(self.cfg.algo);
+            if let (true, false, Some(teacher)) = (residual, use_teacher, teacher.as_deref_mut()) {
+                if let Err(e) = teacher.act(obs, &mut s.base) {
+                    // No base this step: the actor's correction alone.
+                    s.base.fill(0.0);
+                    self.controller_failed(&e);
+                }
+            }
+            self.actor_action(s);
+        }
+        if let (Rollout::Dagger, Some(teacher)) = (mode, teacher) {
+            // The controller only labels the state; the actor plays.
+            match teacher.act(obs, &mut s.label) {
+                Ok(()) => {
+                    for (l, a) in s.label32.iter_mut().zip(&s.label) {
+                        *l = *a as f32;
+                    }
+                    self.labels.push(&s.x, &s.label32, 0.0, &s.x, false);
+                }
+                Err(e) => self.controller_failed(&e),
+            }
+        }
+        from_teacher
+    }
+
+    /// File the transition `s.x → s.nx` under `s.action`: the
+    /// controller's go to R_LLM (or are held until the episode's outcome
+    /// with `imitate_successes`), the actor's to R_RL.
+    fn store(&mut self, s: &mut Scratch, from_teacher: bool, reward: f64, terminated: bool) {
+        for (d, a) in s.action32.iter_mut().zip(&s.action) {
+            *d = *a as f32;
+        }
+        let reward = reward as f32;
+        let hold = self.cfg.algo == Algo::RlinguaPlus && self.cfg.rlingua.imitate_successes;
+        if from_teacher && hold {
+            s.held.push(&s.x, &s.action32, reward, &s.nx, terminated);
+        } else if from_teacher {
+            self.llm.push(&s.x, &s.action32, reward, &s.nx, terminated);
+        } else {
+            self.rl.push(&s.x, &s.action32, reward, &s.nx, terminated);
+        }
+    }
+
+    /// In training, once `learning_starts` steps are collected: the
+    /// configured gradient steps.
+    fn update<E: Env>(
+        &mut self,
+        env: &E,
+        s: &mut Scratch,
+        mut teacher: Option<&mut (dyn Teacher + '_)>,
+        mode: Rollout,
+    ) -> Result<(), RlError> {
+        if mode == Rollout::Train && self.env_steps > self.cfg.learning_starts {
+            for _ in 0..self.cfg.gradient_steps {
+                self.train_step(env, s, teacher.as_deref_mut())?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The episode's end: held transitions go where its outcome says, the
+    /// buffers close the episode, and the success is remembered.
+    fn finish(&mut self, s: &mut Scratch, success: bool) {
         // Only whole controller episodes are held (the mixing is per
         // episode), so each buffer still gets an episode in order.
         s.held
@@ -522,8 +576,6 @@ impl Trainer {
         if self.recent.len() > RECENT {
             self.recent.pop_front();
         }
-        self.scratch = s;
-        Ok(())
     }
 
     /// Count a step where the controller gave no action, and keep why.
@@ -590,7 +642,7 @@ impl Trainer {
         }
     }
 
-    fn train_step<E: GoalEnv>(
+    fn train_step<E: Env>(
         &mut self,
         env: &E,
         s: &mut Scratch,
@@ -598,7 +650,7 @@ impl Trainer {
     ) -> Result<(), RlError> {
         let b = self.cfg.td3.batch_size;
         let plus = self.cfg.algo == Algo::RlinguaPlus;
-        if !self.critic_batch(env, b, &mut s.batch) {
+        if !self.critic_batch(env.goals(), b, &mut s.batch) {
             return Ok(());
         }
         self.fill_base(teacher.as_deref_mut(), &mut s.batch, &mut s.row_obs, true);
@@ -663,12 +715,11 @@ impl Trainer {
     /// RLingua-plus's `llm_for_critics` from R_LLM too in proportion to
     /// the buffers' sizes, relabelled by HER when it is on. False when
     /// there is nothing to sample yet.
-    fn critic_batch(&mut self, env: &dyn GoalReward, n: usize, out: &mut Batch) -> bool {
+    fn critic_batch(&mut self, goals: Option<&dyn GoalReward>, n: usize, out: &mut Batch) -> bool {
         let plus = self.cfg.algo == Algo::RlinguaPlus;
-        let her = self
-            .cfg
-            .her
-            .then(|| (env, 1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64)));
+        let her = goals
+            .filter(|_| self.cfg.her)
+            .map(|g| (g, 1.0 - 1.0 / (1.0 + self.cfg.her_goals as f64)));
         let (n_rl, n_llm) = (self.rl.len(), self.llm.len());
         let from_llm = match (plus && self.cfg.rlingua.llm_for_critics, n_rl, n_llm) {
             (_, 0, 0) | (false, 0, _) => return false,
@@ -707,7 +758,7 @@ impl Trainer {
         }
     }
 
-    fn eval_point<E: GoalEnv>(
+    fn eval_point<E: Env>(
         &mut self,
         env: &mut E,
         teacher: Option<&mut (dyn Teacher + '_)>,
@@ -735,7 +786,7 @@ impl Trainer {
     /// The deterministic policy on `episodes` fixed evaluation episodes:
     /// the actor, or for a residual policy the controller (`teacher`) plus
     /// the actor. Touches nothing the training uses.
-    pub fn evaluate<E: GoalEnv>(
+    pub fn evaluate<E: Env>(
         &mut self,
         env: &mut E,
         episodes: usize,
@@ -773,11 +824,7 @@ impl Trainer {
 
 /// Run `policy` on the fixed evaluation episodes. A policy failure ends
 /// its episode unsolved.
-pub fn evaluate_with<E: GoalEnv>(
-    env: &mut E,
-    episodes: usize,
-    policy: &mut dyn Teacher,
-) -> EvalResult {
+pub fn evaluate_with<E: Env>(env: &mut E, episodes: usize, policy: &mut dyn Teacher) -> EvalResult {
     let (mut successes, mut ret, mut len) = (0usize, 0.0, 0usize);
     let mut action = vec![0.0; env.action_dim()];
     for k in 0..episodes {
@@ -790,7 +837,7 @@ pub fn evaluate_with<E: GoalEnv>(
             ret += step.reward;
             len += 1;
             if step.terminated || step.truncated {
-                successes += usize::from(step.info.is_success);
+                successes += usize::from(step.success);
                 break;
             }
             obs = step.obs;

@@ -76,6 +76,31 @@ impl Inputs {
         Ok(&self.values[at..at + width])
     }
 
+    /// Where an input lives in [`Self::as_slice`], checked against the
+    /// width the caller will write: look it up once, then fill the slice
+    /// every step with no name lookup.
+    ///
+    /// ```
+    /// let schema = lingo::envs::schema("panda-reach").unwrap();
+    /// let mut inputs = lingo::runtime::Inputs::for_schema(&schema);
+    /// let at = inputs.slot("target_position", 3).unwrap();
+    /// inputs.as_mut_slice()[at.clone()].copy_from_slice(&[0.1, 0.2, 0.3]);
+    /// assert_eq!(inputs.get("target_position").unwrap(), [0.1, 0.2, 0.3]);
+    /// assert!(inputs.slot("target_position", 2).is_err());
+    /// ```
+    pub fn slot(&self, name: &str, width: usize) -> Result<std::ops::Range<usize>, RuntimeError> {
+        let i = self.index(name)?;
+        let (at, expected) = (self.layout.offsets[i], self.layout.types[i].width());
+        if width != expected {
+            return Err(RuntimeError::WrongWidth {
+                name: name.into(),
+                expected,
+                got: width,
+            });
+        }
+        Ok(at..at + width)
+    }
+
     /// The flat buffer in schema order.
     pub fn as_slice(&self) -> &[f64] {
         &self.values

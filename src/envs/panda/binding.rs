@@ -6,40 +6,116 @@ use super::env::{Observation, EE_STEP, FINGER_STEP};
 use super::task::Task;
 use crate::runtime::{Inputs, RuntimeError};
 
-/// Fill a controller's inputs from an observation.
+/// A `panda-*` controller's inputs bound to a task's observation layout:
+/// the names are looked up once, so a step only copies slices.
 ///
 /// The layout is the env's: grasp point position and velocity, finger
 /// width (when free), then per object position, orientation, velocity and
 /// angular velocity; targets come from the desired goal.
-pub fn fill_inputs(task: Task, obs: &Observation, inputs: &mut Inputs) -> Result<(), RuntimeError> {
-    let o = &obs.observation;
-    inputs.set("gripper_position", &o[0..3])?;
-    inputs.set("gripper_speed", &o[3..6])?;
-    let mut at = 6;
-    if task.gripper_free() {
-        inputs.set_scalar("gripper_finger_distance", o[6])?;
-        at = 7;
+#[derive(Clone, Debug)]
+pub struct PandaBinding {
+    task: Task,
+    copies: Vec<Copy>,
+    inputs_width: usize,
+    observation_width: usize,
+    goal_width: usize,
+}
+
+/// One input's values: `len` values from `src` in the observation (or
+/// the desired goal) to `dst` in the inputs.
+#[derive(Clone, Copy, Debug)]
+struct Copy {
+    from_goal: bool,
+    src: usize,
+    dst: usize,
+    len: usize,
+}
+
+impl PandaBinding {
+    /// Bind `task`'s observation to the inputs of a controller (its
+    /// schema must be the task's).
+    pub fn new(task: Task, inputs: &Inputs) -> Result<Self, RuntimeError> {
+        let mut copies = Vec::new();
+        let mut bind = |name: &str, from_goal: bool, src: usize, len: usize| {
+            let dst = inputs.slot(name, len)?.start;
+            copies.push(Copy {
+                from_goal,
+                src,
+                dst,
+                len,
+            });
+            Ok::<_, RuntimeError>(src + len)
+        };
+        bind("gripper_position", false, 0, 3)?;
+        let mut at = bind("gripper_speed", false, 3, 3)?;
+        if task.gripper_free() {
+            at = bind("gripper_finger_distance", false, at, 1)?;
+        }
+        let prefixes: &[&str] = match task.num_objects() {
+            0 => &[],
+            1 => &["object"],
+            _ => &["object1", "object2"],
+        };
+        for p in prefixes {
+            for part in ["position", "orientation", "speed", "rotational_speed"] {
+                at = bind(&format!("{p}_{part}"), false, at, 3)?;
+            }
+        }
+        let goal_width = if task == Task::Stack {
+            bind("target1_position", true, 0, 3)?;
+            bind("target2_position", true, 3, 3)?
+        } else {
+            bind("target_position", true, 0, 3)?
+        };
+        Ok(PandaBinding {
+            task,
+            copies,
+            inputs_width: inputs.as_slice().len(),
+            observation_width: at,
+            goal_width,
+        })
     }
-    let prefixes: &[&str] = match task.num_objects() {
-        0 => &[],
-        1 => &["object"],
-        _ => &["object1", "object2"],
-    };
-    for p in prefixes {
-        inputs.set(&format!("{p}_position"), &o[at..at + 3])?;
-        inputs.set(&format!("{p}_orientation"), &o[at + 3..at + 6])?;
-        inputs.set(&format!("{p}_speed"), &o[at + 6..at + 9])?;
-        inputs.set(&format!("{p}_rotational_speed"), &o[at + 9..at + 12])?;
-        at += 12;
+
+    /// The task.
+    pub fn task(&self) -> Task {
+        self.task
     }
-    let g = &obs.desired_goal;
-    if task == Task::Stack {
-        inputs.set("target1_position", &g[0..3])?;
-        inputs.set("target2_position", &g[3..6])?;
-    } else {
-        inputs.set("target_position", &g[0..3])?;
+
+    /// Fill the inputs from an observation and its desired goal.
+    pub fn fill(
+        &self,
+        observation: &[f64],
+        desired_goal: &[f64],
+        inputs: &mut Inputs,
+    ) -> Result<(), RuntimeError> {
+        let widths = [
+            ("observation", self.observation_width, observation.len()),
+            ("desired goal", self.goal_width, desired_goal.len()),
+            ("inputs", self.inputs_width, inputs.as_slice().len()),
+        ];
+        if let Some((name, expected, got)) = widths.into_iter().find(|(_, e, g)| e != g) {
+            return Err(RuntimeError::WrongWidth {
+                name: format!("the {} {name}", self.task.env_name()),
+                expected,
+                got,
+            });
+        }
+        let values = inputs.as_mut_slice();
+        for c in &self.copies {
+            let from = if c.from_goal {
+                desired_goal
+            } else {
+                observation
+            };
+            values[c.dst..c.dst + c.len].copy_from_slice(&from[c.src..c.src + c.len]);
+        }
+        Ok(())
     }
-    Ok(())
+
+    /// The env action of a controller output (see [`to_action`]).
+    pub fn action(&self, out: &[f64]) -> Vec<f64> {
+        to_action(self.task, out)
+    }
 }
 
 /// The env action for a controller output: displacement / 0.05 m and, as
@@ -106,13 +182,16 @@ pub fn run_episode(
 ) -> Result<Episode, EpisodeError> {
     let task = env.task();
     let mut inputs = c.inputs();
+    let binding = PandaBinding::new(task, &inputs)
+        .map_err(|error| EpisodeError::Controller { step: 0, error })?;
     let mut out = vec![0.0; c.output_width()];
     let (mut obs, _) = env.reset(Some(seed));
     on_step(&obs, None);
     let mut ret = 0.0;
     loop {
         let step = env.steps();
-        fill_inputs(task, &obs, &mut inputs)
+        binding
+            .fill(&obs.observation, &obs.desired_goal, &mut inputs)
             .and_then(|_| c.act(&inputs, &mut out))
             .map_err(|error| EpisodeError::Controller { step, error })?;
         let s = env

@@ -3,7 +3,7 @@
 
 use super::{Rollout, Trainer};
 use crate::rl::config::Algo;
-use crate::rl::env::GoalEnv;
+use crate::rl::env::Env;
 use crate::rl::teacher::Teacher;
 use crate::rl::RlError;
 
@@ -19,7 +19,7 @@ impl Trainer {
     ///    demonstrations and all labels so far.
     /// 4. The critics alone (`warm_start_critic_updates`), so the actor's
     ///    first −Q gradients come from a critic that has seen returns.
-    pub(super) fn warm_start<'t, E: GoalEnv>(
+    pub(super) fn warm_start<'t, E: Env>(
         &mut self,
         env: &mut E,
         mut teacher: Option<&mut (dyn Teacher + 't)>,
@@ -68,7 +68,7 @@ impl Trainer {
     }
 
     /// `updates` critic-only steps on the critics' usual batches.
-    fn train_critics_alone<E: GoalEnv>(
+    fn train_critics_alone<E: Env>(
         &mut self,
         env: &E,
         mut teacher: Option<&mut (dyn Teacher + '_)>,
@@ -79,7 +79,7 @@ impl Trainer {
         let mut row_obs = std::mem::take(&mut self.scratch.row_obs);
         let mut result = Ok(());
         for _ in 0..updates {
-            if !self.critic_batch(env, b, &mut batch) {
+            if !self.critic_batch(env.goals(), b, &mut batch) {
                 break;
             }
             self.fill_base(teacher.as_deref_mut(), &mut batch, &mut row_obs, true);
