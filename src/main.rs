@@ -23,7 +23,7 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(cli::USAGE)
+            ExitCode::from(cli::exit_status(&e))
         }
     }
 }

@@ -14,7 +14,7 @@ use lingo::envs::Robot;
     about,
     long_about = None,
     propagate_version = true,
-    after_help = "Examples:\n  lingo demo\n  lingo check answer.md --schema panda-pick-and-place\n  lingo check answer.md --schema quadruped-reward --format json\n  lingo fix answer.md --schema manipulator-reward --write\n  lingo schema --list\n  lingo schema panda-push --format toml > my_robot.toml\n  lingo grammar --schema quadruped-reward --format gbnf\n  lingo generate controller --env PandaPickAndPlace\n  lingo generate reward --robot quadruped --instruction \"Sit down\"\n  lingo chat --robot manipulator"
+    after_help = "Examples:\n  lingo demo\n  lingo check answer.md --schema panda-pick-and-place\n  lingo explain E0204\n  lingo check answer.md --schema quadruped-reward --format json\n  lingo fix answer.md --schema manipulator-reward --write\n  lingo schema --list\n  lingo schema panda-push --format toml > my_robot.toml\n  lingo grammar --schema quadruped-reward --format gbnf\n  lingo generate controller --env PandaPickAndPlace\n  lingo generate reward --robot quadruped --instruction \"Sit down\"\n  lingo chat --robot manipulator\n\nExit status:\n  0    success\n  1    a program is rejected, or a task's success check fails\n  2    usage: bad arguments, unknown names, unreadable input\n  3    the work failed: the simulation or the learner diverged, the model's server failed, a result could not be written\n  130  interrupted (Ctrl-C); run the same command again to resume"
 )]
 pub struct Cli {
     /// What to do.
@@ -170,6 +170,16 @@ pub enum Command {
         /// List the tasks and exit.
         #[arg(long)]
         list_tasks: bool,
+    },
+    /// Explain a diagnostic code, with a wrong and a right example (as
+    /// `rustc --explain` does).
+    Explain {
+        /// The code, e.g. E0204.
+        #[arg(required_unless_present = "list")]
+        code: Option<String>,
+        /// List every code and its title.
+        #[arg(long)]
+        list: bool,
     },
     /// Print the grammar of a schema's programs for constrained decoding.
     Grammar {

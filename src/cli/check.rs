@@ -91,12 +91,17 @@ pub fn check(
                         write!(out, "{p}")?;
                     }
                 }
-                None => writeln!(
-                    out,
-                    "error: {name} has {errors} error{}{}",
-                    if errors == 1 { "" } else { "s" },
-                    plural_warnings(warnings)
-                )?,
+                None => {
+                    writeln!(
+                        out,
+                        "error: {name} has {errors} error{}{}",
+                        if errors == 1 { "" } else { "s" },
+                        plural_warnings(warnings)
+                    )?;
+                    if let Some(footer) = super::explain::footer(&c.result.diagnostics) {
+                        writeln!(out, "{footer}")?;
+                    }
+                }
             }
         }
     }

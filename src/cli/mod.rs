@@ -5,6 +5,7 @@ pub mod args;
 mod chat;
 mod check;
 mod demo;
+mod explain;
 mod generate;
 mod grammar;
 mod mpc;
@@ -21,8 +22,43 @@ use anyhow::{bail, Context, Result};
 use args::{Cli, Command};
 use lingo::lang::schema::Schema;
 
-/// Exit status for usage errors.
+/// Exit status for usage errors: bad arguments, unknown names, unreadable
+/// input.
 pub const USAGE: u8 = 2;
+/// Exit status when the work itself failed: a simulation or a learner
+/// diverged, the model's server failed, a result could not be written.
+pub const FAILED: u8 = 3;
+
+/// The exit status of an error: [`FAILED`] when a layer's work failed,
+/// [`USAGE`] otherwise (the command could not start as given).
+pub fn exit_status(e: &anyhow::Error) -> u8 {
+    use lingo::envs::mujoco::MujocoError;
+    use lingo::llm::LlmError;
+    use lingo::mpc::MpcError;
+    use lingo::rl::RlError;
+    let failed = e.chain().any(|c| {
+        c.is::<MpcError>()
+            || c.is::<MujocoError>()
+            || c.is::<RlError>()
+            || c.downcast_ref::<LlmError>().is_some_and(|l| {
+                // A request the configuration cannot serve is a usage error.
+                !matches!(
+                    l,
+                    LlmError::Config(_)
+                        | LlmError::Endpoint(_)
+                        | LlmError::ConfigFile { .. }
+                        | LlmError::NoRecording { .. }
+                )
+            })
+            || c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() != std::io::ErrorKind::NotFound)
+    });
+    if failed {
+        FAILED
+    } else {
+        USAGE
+    }
+}
 
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode> {
@@ -113,6 +149,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 fps,
             })
         }
+        Command::Explain { code, list } => explain::print(code.as_deref(), list),
         Command::Grammar {
             schema,
             format,

@@ -496,8 +496,6 @@ pub fn eval(checkpoint: &Path, episodes: usize, controller: Option<&Path>) -> Re
     Ok(ExitCode::SUCCESS)
 }
 
-/// One run's (step, evaluation success) points.
-
 /// `lingo experiment sample-efficiency`.
 pub struct Experiment<'a> {
     pub env: &'a str,

@@ -17,6 +17,7 @@ pub mod builtins;
 mod check;
 pub mod compile;
 pub mod diagnostic;
+pub mod explain;
 pub mod extract;
 pub mod fix;
 pub mod grammar;

@@ -127,17 +127,37 @@ struct FileRoot {
     llm: Option<FileConfig>,
 }
 
+/// What is wrong with an endpoint's configuration.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file is not TOML, or has an unknown or mistyped field.
+    #[error("{0}")]
+    Toml(#[from] toml::de::Error),
+    /// The base URL is not HTTP(S).
+    #[error("base URL `{0}` must start with http:// or https://")]
+    BaseUrlScheme(String),
+    /// An endpoint without a model.
+    #[error("an endpoint is configured ({0}) but no model: pass --model NAME or set `model` in the config")]
+    NoModel(String),
+    /// A duration that is negative or not a number.
+    #[error("`{0}` must be a non-negative number of seconds")]
+    BadSeconds(&'static str),
+}
+
 impl FileConfig {
     /// Parse the `[llm]` table of a config file's text.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let root: FileRoot = toml::from_str(text).map_err(|e| e.to_string())?;
+    pub fn parse(text: &str) -> Result<Self, ConfigError> {
+        let root: FileRoot = toml::from_str(text)?;
         Ok(root.llm.unwrap_or_default())
     }
 
     /// Read a config file.
     pub fn load(path: &Path) -> Result<Self, LlmError> {
         let text = std::fs::read_to_string(path).map_err(|e| LlmError::file(path, e))?;
-        Self::parse(&text).map_err(|e| LlmError::Config(format!("{}: {e}", path.display())))
+        Self::parse(&text).map_err(|source| LlmError::ConfigFile {
+            path: path.display().to_string(),
+            source,
+        })
     }
 
     /// The live endpoint this file and the environment describe, if any.
@@ -159,19 +179,13 @@ impl FileConfig {
             return Ok(None);
         };
         if !(base_url.starts_with("http://") || base_url.starts_with("https://")) {
-            return Err(LlmError::Config(format!(
-                "base URL `{base_url}` must start with http:// or https://"
-            )));
+            return Err(ConfigError::BaseUrlScheme(base_url).into());
         }
         let model = model
             .map(str::to_string)
             .or_else(|| self.model.clone())
             .or_else(|| env("OPENAI_MODEL"))
-            .ok_or_else(|| {
-                LlmError::Config(format!(
-                    "an endpoint is configured ({base_url}) but no model: pass --model NAME or set `model` in the config"
-                ))
-            })?;
+            .ok_or_else(|| ConfigError::NoModel(base_url.clone()))?;
         let key_var = self.api_key_env.as_deref().unwrap_or("OPENAI_API_KEY");
         let mut c = EndpointConfig::new(base_url, model);
         c.api_key = env(key_var).filter(|k| !k.is_empty()).map(ApiKey::new);
@@ -191,7 +205,6 @@ impl FileConfig {
     }
 }
 
-fn secs(v: f64, what: &str) -> Result<Duration, LlmError> {
-    Duration::try_from_secs_f64(v)
-        .map_err(|_| LlmError::Config(format!("`{what}` must be a non-negative number of seconds")))
+fn secs(v: f64, what: &'static str) -> Result<Duration, ConfigError> {
+    Duration::try_from_secs_f64(v).map_err(|_| ConfigError::BadSeconds(what))
 }

@@ -9,9 +9,21 @@ use std::time::Duration;
 /// about it; none of them ever contains the API key.
 #[derive(Debug, thiserror::Error)]
 pub enum LlmError {
-    /// The configuration is incomplete or contradictory.
+    /// The request is incomplete or contradictory (an unknown env, a
+    /// schema of the wrong kind).
     #[error("LLM configuration: {0}")]
     Config(String),
+    /// The endpoint's configuration is wrong.
+    #[error("LLM configuration: {0}")]
+    Endpoint(#[from] super::config::ConfigError),
+    /// A config file is wrong.
+    #[error("LLM configuration: {path}: {source}")]
+    ConfigFile {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        source: super::config::ConfigError,
+    },
     /// The server could not be reached.
     #[error("cannot reach {url}: {detail}")]
     Network {

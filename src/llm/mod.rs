@@ -52,7 +52,7 @@ mod transcript;
 
 pub use bundled::TRANSCRIPTS;
 pub use chat::{ChatRequest, ChatResponse, Constraint, Message, Params, Provider, Role, Usage};
-pub use config::{ApiKey, ConstraintStyle, EndpointConfig, FileConfig};
+pub use config::{ApiKey, ConfigError, ConstraintStyle, EndpointConfig, FileConfig};
 pub use error::LlmError;
 pub use http::{strip_userinfo, HttpProvider, MAX_RESPONSE_BYTES};
 pub use pipeline::{

@@ -311,3 +311,33 @@ fn fix_write_never_makes_a_program_worse() {
     );
     assert!(fixed.contains("[abs(d.x), 0.0, 0.0, 0.0]"), "{fixed}");
 }
+
+#[test]
+fn explain_prints_a_code_and_check_points_to_it() {
+    let out = lingo(&["explain", "e0204"]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("E0204: unknown entity name"), "{text}");
+    assert!(text.contains("Wrong:") && text.contains("Right:"), "{text}");
+    let list = lingo(&["explain", "--list"]);
+    assert!(String::from_utf8_lossy(&list.stdout).lines().count() >= 50);
+    let unknown = lingo(&["explain", "E9999"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("lingo explain --list"));
+    let bad = scratch(
+        "explain-footer.rhai",
+        "reset_reward();\nset_l2_distance_reward(\"palm\", \"aple\");\nexecute_plan(2);\n",
+    );
+    let out = lingo(&[
+        "check",
+        bad.to_str().unwrap(),
+        "--schema",
+        "manipulator-reward",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("For more information about this error, try `lingo explain E0204`."),
+        "{text}"
+    );
+}

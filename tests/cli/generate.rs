@@ -241,3 +241,52 @@ fn grammar_command_prints_the_committed_grammars() {
         assert_eq!(String::from_utf8_lossy(&out.stdout), committed);
     }
 }
+
+/// A server that cannot be reached is a failure of the work (exit 3), not
+/// of the command line (2); the transcript is still written.
+#[test]
+fn an_unreachable_server_exits_with_the_failure_status() {
+    let dir = temp_dir("gen-unreachable");
+    // Port 9 (discard) refuses connections on a machine without the service.
+    std::fs::write(
+        dir.join("llm.toml"),
+        "[llm]\nbase_url = \"http://127.0.0.1:9/v1\"\nmodel = \"m\"\nmax_retries = 0\ntimeout_secs = 5\n",
+    )
+    .unwrap();
+    let out = lingo()
+        .args([
+            "generate",
+            "controller",
+            "--env",
+            "PandaReach",
+            "--config",
+            "llm.toml",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(stderr.contains("127.0.0.1:9"), "{stderr}");
+    // A config the endpoint cannot use is the command line's fault.
+    std::fs::write(
+        dir.join("bad.toml"),
+        "[llm]\nbase_url = \"ftp://h\"\nmodel = \"m\"\n",
+    )
+    .unwrap();
+    let out = lingo()
+        .args([
+            "generate",
+            "controller",
+            "--env",
+            "PandaReach",
+            "--config",
+            "bad.toml",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("must start with http://"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

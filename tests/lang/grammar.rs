@@ -64,7 +64,7 @@ fn committed_grammars_are_fresh() {
     }
     assert!(
         stale.is_empty(),
-        "stale grammars (regenerate with `LINGO_BLESS=1 cargo test --test grammar`): {stale:?}"
+        "stale grammars (regenerate with `LINGO_BLESS=1 cargo test --test lang grammar`): {stale:?}"
     );
 }
 

@@ -9,6 +9,8 @@ mod harness;
 
 mod corpus;
 mod differential;
+mod docs;
+mod explain;
 mod grammar;
 mod hostile;
 mod schema;

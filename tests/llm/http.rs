@@ -437,7 +437,7 @@ fn config_comes_from_the_file_and_the_environment() {
         "nothing configured: replay"
     );
     let e = FileConfig::parse("[llm]\nbase_url = \"x\"\nmodell = \"typo\"\n").unwrap_err();
-    assert!(e.contains("modell"), "{e}");
+    assert!(e.to_string().contains("modell"), "{e}");
     let e = FileConfig::default()
         .endpoint(
             &|k| (k == "OPENAI_BASE_URL").then(|| "http://h/v1".into()),
