@@ -1,4 +1,6 @@
-//! `lingo run --plot`: gripper and object paths, top and side views.
+//! Charts for the commands: paths seen from the top and the side (`lingo
+//! run --plot`), time series in panels (`lingo mpc`, `lingo train`), and
+//! mean lines with ranges (`lingo experiment`).
 
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 
 use super::builtins::{self, ALIASES};
 use super::diagnostic::{Applicability, Code, Diagnostic, Edit};
-use super::lexer::{lex, TokKind, Token};
+use super::lexer::{TokKind, Token};
 use super::source::Span;
 
 /// Keywords after which `(` opens a group rather than a call's arguments.
@@ -20,10 +20,11 @@ const NO_SEMICOLON_AFTER: [&str; 12] = [
 /// Words that continue the previous line's expression.
 const CONTINUATIONS: [&str; 4] = ["else", "and", "or", "in"];
 
-/// Every Python habit in `text`, each with a machine-applicable fix where
-/// the repair is mechanical.
-pub fn lint(text: &str) -> Vec<Diagnostic> {
-    lint_tokens(text, &lex(text))
+/// Every Python habit in `text` (the checker lints the tokens it lexed
+/// once, with [`lint_tokens`]).
+#[cfg(test)]
+fn lint(text: &str) -> Vec<Diagnostic> {
+    lint_tokens(text, &super::lexer::lex(text))
 }
 
 /// [`lint`] on `text` already split into tokens.

@@ -10,7 +10,9 @@
 //! ```
 //!
 //! This layer knows nothing of robots or simulators: it sees only a
-//! [`schema::Schema`].
+//! [`Schema`]. What an embedder needs is re-exported here ([`Schema`],
+//! [`check_source`], [`Diagnostic`], [`Code`], [`Span`], [`Program`],
+//! [`explain()`]); the lexer and the Python-habit lints are internal.
 
 pub(crate) mod bound;
 pub mod builtins;
@@ -21,17 +23,21 @@ pub mod explain;
 pub mod extract;
 pub mod fix;
 pub mod grammar;
-pub mod habits;
+mod habits;
 pub mod ir;
-pub mod lexer;
+mod lexer;
 pub mod schema;
 pub mod source;
 pub mod types;
 
-use diagnostic::{Code, Diagnostic};
-use ir::Program;
-use schema::Schema;
-use source::{SourceText, Span};
+pub use diagnostic::{Code, Diagnostic, Severity};
+pub use explain::{explain, Explanation};
+pub use extract::Extracted;
+pub use ir::Program;
+pub use schema::Schema;
+pub use source::Span;
+
+use source::SourceText;
 
 /// Largest program accepted, in bytes. A controller is a few kilobytes.
 pub const MAX_SOURCE_BYTES: usize = 256 * 1024;

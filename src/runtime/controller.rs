@@ -141,17 +141,17 @@ impl Controller {
         }
         for &(at, slot, ty) in &self.binding {
             match (slot, ty) {
-                (Slot::F(s), Ty::Vec(n)) => self.frame.load(s, &inputs[at..at + n as usize]),
-                (Slot::F(s), _) => self.frame.f[s] = inputs[at],
-                (Slot::I(s), Ty::Bool) => self.frame.i[s] = i64::from(inputs[at] != 0.0),
-                (Slot::I(s), _) => self.frame.i[s] = inputs[at] as i64,
+                (Slot::Float(s), Ty::Vec(n)) => self.frame.load(s, &inputs[at..at + n as usize]),
+                (Slot::Float(s), _) => self.frame.f[s] = inputs[at],
+                (Slot::Int(s), Ty::Bool) => self.frame.i[s] = i64::from(inputs[at] != 0.0),
+                (Slot::Int(s), _) => self.frame.i[s] = inputs[at] as i64,
                 (Slot::None, _) => {}
             }
         }
         self.code.run(&mut self.frame)?;
         match self.out.0 {
-            Slot::F(s) => self.frame.store_into(s, out),
-            Slot::I(s) => out[0] = self.frame.i[s] as f64,
+            Slot::Float(s) => self.frame.store_into(s, out),
+            Slot::Int(s) => out[0] = self.frame.i[s] as f64,
             Slot::None => {}
         }
         for (index, v) in out.iter_mut().enumerate() {

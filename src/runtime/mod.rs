@@ -14,6 +14,8 @@ mod inputs;
 pub mod reference;
 mod reward;
 
+/// The schema programs are checked against, re-exported for embedders.
+pub use crate::lang::schema::Schema;
 pub use controller::{Controller, NonFinite};
 pub use error::RuntimeError;
 pub use inputs::Inputs;
@@ -21,7 +23,7 @@ pub use reward::{Plan, RewardProgram, RewardSpec, TermCall};
 
 use crate::lang::diagnostic::{Code, Diagnostic};
 use crate::lang::extract::{self, Want};
-use crate::lang::schema::{ProgramKind, Schema};
+use crate::lang::schema::ProgramKind;
 use crate::lang::source::Span;
 
 /// Largest LLM answer accepted: prose around a program of at most

@@ -1,13 +1,13 @@
 //! The Franka Panda tasks of panda_gym on rapier, and their controller
 //! schemas.
 //!
-//! A pipeline of small stages, as rapier's own: the robot [`model`] (a data
+//! A pipeline of small stages, as rapier's own: the robot `model` (a data
 //! file written from Franka's published parameters), analytic
-//! [`kinematics`], differential inverse kinematics as a QP ([`ik`]), the
-//! rapier [`scene`] (with a broad phase sized for it), the five
-//! [`task`]s, and the Gymnasium-like [`env`](mod@env) that ties them
-//! together. [`binding`] maps env observations to a
-//! `panda-*` schema's inputs and a controller's output back to an action.
+//! `kinematics`, differential inverse kinematics as a QP (`ik`), the
+//! rapier `scene` (with a broad phase sized for it), the five `task`s,
+//! and the Gymnasium-like `env` that ties them together. `binding` maps
+//! env observations to a `panda-*` schema's inputs and a controller's
+//! output back to an action.
 
 //!
 //! The schemas are data and always built; the simulation needs the

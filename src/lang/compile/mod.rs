@@ -4,14 +4,17 @@
 //! Why it is fast: every local and temporary has a fixed slot, allocated
 //! at compile time (no recursion means no function is active twice), so a
 //! call touches no heap and no `Dynamic`. Scalar expressions compile to
-//! `CF` — a constant, a slot or a closure — so leaves cost no
+//! `FloatExpr` — a constant, a slot or a closure — so leaves cost no
 //! call and each operator specialises on its operands' shapes. Vector
 //! results go to temporaries; reading a vector variable costs nothing.
 //! Errors (integer overflow, a bad dynamic index, a failing host call) set
 //! a flag in the frame instead of unwinding, so the hot path carries no
 //! `Result`.
 
+mod call;
+mod compiler;
 mod effects;
+mod expr;
 mod scalar;
 mod stmt;
 mod vector;
@@ -23,7 +26,7 @@ use super::schema::Schema;
 use super::source::Span;
 use super::types::Ty;
 
-pub use stmt::Flow;
+pub use compiler::Flow;
 
 /// A value passed to a reward-API call, as recorded.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -281,16 +284,16 @@ impl fmt::Debug for Frame {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Slot {
     /// Float slots starting here (1 for a float, n for a vector).
-    F(usize),
+    Float(usize),
     /// One integer slot (ints, bools).
-    I(usize),
+    Int(usize),
     /// No storage (`()`, names).
     None,
 }
 
 /// A compiled program: code shared between threads, plus the initial frame.
 pub struct Compiled {
-    pub(crate) entry: stmt::S,
+    pub(crate) entry: compiler::StmtCode,
     /// Slots of the entry's parameters, in order.
     pub(crate) params: Vec<(Slot, Ty)>,
     /// Slot of the entry's result.
@@ -362,7 +365,7 @@ pub fn compile_with(
     schema: &Schema,
     options: Options,
 ) -> Result<Compiled, CompileError> {
-    let mut c = stmt::Compiler::new(program, schema);
+    let mut c = compiler::Compiler::new(program, schema);
     c.charge_loops = options.charge_loops;
     c.layout();
     let entry = c.function_body(program.entry)?;
@@ -397,23 +400,23 @@ pub(crate) fn unsupported(what: &str, e: &TExpr) -> CompileError {
 
 #[cfg(test)]
 mod tests {
-    use super::scalar::{CB, CF};
+    use super::scalar::{BoolExpr, FloatExpr};
     use super::*;
 
     /// Hot types stay small: every closure returns a `Flow`, every node
-    /// holds `CF`s, and the frame's error is cleared on every call.
+    /// holds `FloatExpr`s, and the frame's error is cleared on every call.
     #[test]
     fn hot_types_stay_small() {
         assert_eq!(std::mem::size_of::<Flow>(), 1);
         assert!(
-            std::mem::size_of::<CF>() <= 24,
-            "CF is {} bytes",
-            std::mem::size_of::<CF>()
+            std::mem::size_of::<FloatExpr>() <= 24,
+            "FloatExpr is {} bytes",
+            std::mem::size_of::<FloatExpr>()
         );
         assert!(
-            std::mem::size_of::<CB>() <= 32,
-            "CB is {} bytes",
-            std::mem::size_of::<CB>()
+            std::mem::size_of::<BoolExpr>() <= 32,
+            "BoolExpr is {} bytes",
+            std::mem::size_of::<BoolExpr>()
         );
         assert_eq!(std::mem::size_of::<Option<Box<ExecError>>>(), 8);
     }

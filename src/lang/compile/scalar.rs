@@ -9,53 +9,53 @@ use crate::lang::ir::BinOp;
 use crate::lang::source::Span;
 
 /// Compiled float-valued code.
-pub(crate) type F = Box<dyn Fn(&mut Frame) -> f64 + Send + Sync>;
+pub(crate) type FloatCode = Box<dyn Fn(&mut Frame) -> f64 + Send + Sync>;
 /// Compiled int-valued code.
-pub(crate) type I = Box<dyn Fn(&mut Frame) -> i64 + Send + Sync>;
+pub(crate) type IntCode = Box<dyn Fn(&mut Frame) -> i64 + Send + Sync>;
 /// Compiled bool-valued code.
-pub(crate) type B = Box<dyn Fn(&mut Frame) -> bool + Send + Sync>;
+pub(crate) type BoolCode = Box<dyn Fn(&mut Frame) -> bool + Send + Sync>;
 
 /// A compiled float expression. The leaf forms are evaluated in place
 /// by a `match`, which costs far less than a call through a closure.
-pub(crate) enum CF {
+pub(crate) enum FloatExpr {
     Const(f64),
     Slot(usize),
     /// `norm` of `n` slots starting here.
     Norm(usize, usize),
-    Code(F),
+    Code(FloatCode),
 }
 
 /// A compiled int expression.
-pub(crate) enum CI {
+pub(crate) enum IntExpr {
     Const(i64),
     Slot(usize),
-    Code(I),
+    Code(IntCode),
 }
 
 /// A compiled bool expression: comparisons and logic over leaves are
 /// evaluated in place, so a condition like `held && norm(d) < 0.01` costs
 /// one call at most.
-pub(crate) enum CB {
+pub(crate) enum BoolExpr {
     Const(bool),
     /// An integer slot holding 0 or 1.
     Slot(usize),
-    Cmp(BinOp, Box<CF>, Box<CF>),
+    Cmp(BinOp, Box<FloatExpr>, Box<FloatExpr>),
     /// A slot compared with a constant.
     SlotCmp(BinOp, usize, f64),
     /// `norm` of slots compared with a constant, without the square root.
     NormCmp(usize, usize, NormTest),
-    Not(Box<CB>),
-    And(Box<CB>, Box<CB>),
-    Or(Box<CB>, Box<CB>),
-    Code(B),
+    Not(Box<BoolExpr>),
+    And(Box<BoolExpr>, Box<BoolExpr>),
+    Or(Box<BoolExpr>, Box<BoolExpr>),
+    Code(BoolCode),
 }
 
-impl CF {
-    pub fn code(self) -> F {
+impl FloatExpr {
+    pub fn code(self) -> FloatCode {
         match self {
-            CF::Const(c) => Box::new(move |_| c),
-            CF::Slot(s) => Box::new(move |f| f.f[s]),
-            CF::Code(c) => c,
+            FloatExpr::Const(c) => Box::new(move |_| c),
+            FloatExpr::Slot(s) => Box::new(move |f| f.f[s]),
+            FloatExpr::Code(c) => c,
             leaf => Box::new(move |f| leaf.get(f)),
         }
     }
@@ -64,45 +64,45 @@ impl CF {
     #[inline(always)]
     pub fn get(&self, f: &mut Frame) -> f64 {
         match self {
-            CF::Const(c) => *c,
-            CF::Slot(s) => f.f[*s],
-            CF::Norm(b, n) => crate::lang::builtins::norm(&f.f[*b..*b + *n]),
-            CF::Code(c) => c(f),
+            FloatExpr::Const(c) => *c,
+            FloatExpr::Slot(s) => f.f[*s],
+            FloatExpr::Norm(b, n) => crate::lang::builtins::norm(&f.f[*b..*b + *n]),
+            FloatExpr::Code(c) => c(f),
         }
     }
 
-    pub fn map(self, op: fn(f64) -> f64) -> CF {
+    pub fn map(self, op: fn(f64) -> f64) -> FloatExpr {
         match self {
-            CF::Const(c) => CF::Const(op(c)),
-            CF::Slot(s) => CF::Code(Box::new(move |f| op(f.f[s]))),
-            CF::Code(c) => CF::Code(Box::new(move |f| op(c(f)))),
-            leaf => CF::Code(Box::new(move |f| op(leaf.get(f)))),
+            FloatExpr::Const(c) => FloatExpr::Const(op(c)),
+            FloatExpr::Slot(s) => FloatExpr::Code(Box::new(move |f| op(f.f[s]))),
+            FloatExpr::Code(c) => FloatExpr::Code(Box::new(move |f| op(c(f)))),
+            leaf => FloatExpr::Code(Box::new(move |f| op(leaf.get(f)))),
         }
     }
 }
 
-impl CI {
-    pub fn code(self) -> I {
+impl IntExpr {
+    pub fn code(self) -> IntCode {
         match self {
-            CI::Const(c) => Box::new(move |_| c),
-            CI::Slot(s) => Box::new(move |f| f.i[s]),
-            CI::Code(c) => c,
+            IntExpr::Const(c) => Box::new(move |_| c),
+            IntExpr::Slot(s) => Box::new(move |f| f.i[s]),
+            IntExpr::Code(c) => c,
         }
     }
 
-    pub fn into_float(self) -> CF {
+    pub fn into_float(self) -> FloatExpr {
         match self {
-            CI::Const(c) => CF::Const(c as f64),
-            CI::Slot(s) => CF::Code(Box::new(move |f| f.i[s] as f64)),
-            CI::Code(c) => CF::Code(Box::new(move |f| c(f) as f64)),
+            IntExpr::Const(c) => FloatExpr::Const(c as f64),
+            IntExpr::Slot(s) => FloatExpr::Code(Box::new(move |f| f.i[s] as f64)),
+            IntExpr::Code(c) => FloatExpr::Code(Box::new(move |f| c(f) as f64)),
         }
     }
 }
 
-impl CB {
+impl BoolExpr {
     /// A closure specialised for this condition: operators and tests are
     /// fixed at compile time, so each comparison is its own branch site.
-    pub fn code(self) -> B {
+    pub fn code(self) -> BoolCode {
         macro_rules! by_op {
             ($op:expr, |$x:ident| $lhs:expr, $c:expr) => {
                 match $op {
@@ -116,26 +116,26 @@ impl CB {
             };
         }
         match self {
-            CB::Const(c) => Box::new(move |_| c),
-            CB::Slot(s) => Box::new(move |f| f.i[s] != 0),
-            CB::SlotCmp(op, s, c) => by_op!(op, |f| f.f[s], c),
-            CB::NormCmp(b, n, NormTest::Above(t)) => {
+            BoolExpr::Const(c) => Box::new(move |_| c),
+            BoolExpr::Slot(s) => Box::new(move |f| f.i[s] != 0),
+            BoolExpr::SlotCmp(op, s, c) => by_op!(op, |f| f.f[s], c),
+            BoolExpr::NormCmp(b, n, NormTest::Above(t)) => {
                 Box::new(move |f| crate::lang::builtins::sum_squares(&f.f[b..b + n]) > t)
             }
-            CB::NormCmp(b, n, NormTest::AtMost(t)) => {
+            BoolExpr::NormCmp(b, n, NormTest::AtMost(t)) => {
                 Box::new(move |f| crate::lang::builtins::sum_squares(&f.f[b..b + n]) <= t)
             }
-            CB::Not(x) => {
+            BoolExpr::Not(x) => {
                 let x = x.code();
                 Box::new(move |f| !x(f))
             }
             // A flag read inline saves a call in the common `held && ...`.
-            CB::And(a, b) => match (*a, *b) {
-                (CB::Slot(s), b) => {
+            BoolExpr::And(a, b) => match (*a, *b) {
+                (BoolExpr::Slot(s), b) => {
                     let b = b.code();
                     Box::new(move |f| f.i[s] != 0 && b(f))
                 }
-                (a, CB::Slot(s)) => {
+                (a, BoolExpr::Slot(s)) => {
                     let a = a.code();
                     Box::new(move |f| a(f) && f.i[s] != 0)
                 }
@@ -144,12 +144,12 @@ impl CB {
                     Box::new(move |f| a(f) && b(f))
                 }
             },
-            CB::Or(a, b) => {
+            BoolExpr::Or(a, b) => {
                 let (a, b) = (a.code(), b.code());
                 Box::new(move |f| a(f) || b(f))
             }
-            CB::Cmp(op, a, b) => by_op!(op, |f| a.get(f), b.get(f)),
-            CB::Code(c) => c,
+            BoolExpr::Cmp(op, a, b) => by_op!(op, |f| a.get(f), b.get(f)),
+            BoolExpr::Code(c) => c,
             tree => Box::new(move |f| tree.get(f)),
         }
     }
@@ -157,62 +157,62 @@ impl CB {
     /// Evaluate in place.
     pub fn get(&self, f: &mut Frame) -> bool {
         match self {
-            CB::Const(c) => *c,
-            CB::Slot(s) => f.i[*s] != 0,
-            CB::Cmp(op, a, b) => {
+            BoolExpr::Const(c) => *c,
+            BoolExpr::Slot(s) => f.i[*s] != 0,
+            BoolExpr::Cmp(op, a, b) => {
                 let (x, y) = (a.get(f), b.get(f));
                 compare(*op, x, y)
             }
-            CB::SlotCmp(op, s, c) => compare(*op, f.f[*s], *c),
-            CB::NormCmp(b, n, test) => {
+            BoolExpr::SlotCmp(op, s, c) => compare(*op, f.f[*s], *c),
+            BoolExpr::NormCmp(b, n, test) => {
                 test.holds(crate::lang::builtins::sum_squares(&f.f[*b..*b + *n]))
             }
-            CB::Not(x) => !x.get(f),
-            CB::And(a, b) => a.get(f) && b.get(f),
-            CB::Or(a, b) => a.get(f) || b.get(f),
-            CB::Code(c) => c(f),
+            BoolExpr::Not(x) => !x.get(f),
+            BoolExpr::And(a, b) => a.get(f) && b.get(f),
+            BoolExpr::Or(a, b) => a.get(f) || b.get(f),
+            BoolExpr::Code(c) => c(f),
         }
     }
 }
 
-/// Build `$out` from two `CF` operands and a body over `$x`, `$y`:
+/// Build `$out` from two `FloatExpr` operands and a body over `$x`, `$y`:
 /// constants fold, two-slot and slot-constant pairs get their own
 /// closures, anything else reads its operands in place.
 macro_rules! specialise {
     ($out:ident, $a:expr, $b:expr, |$x:ident, $y:ident| $body:expr) => {
         match ($a, $b) {
-            (CF::Const($x), CF::Const($y)) => $out::Const($body),
-            (CF::Slot(i), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Const($x), FloatExpr::Const($y)) => $out::Const($body),
+            (FloatExpr::Slot(i), FloatExpr::Slot(j)) => $out::Code(Box::new(move |f| {
                 let ($x, $y) = (f.f[i], f.f[j]);
                 $body
             })),
-            (CF::Slot(i), CF::Const($y)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Slot(i), FloatExpr::Const($y)) => $out::Code(Box::new(move |f| {
                 let $x = f.f[i];
                 $body
             })),
-            (CF::Const($x), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Const($x), FloatExpr::Slot(j)) => $out::Code(Box::new(move |f| {
                 let $y = f.f[j];
                 $body
             })),
-            (CF::Code(a), CF::Const($y)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Code(a), FloatExpr::Const($y)) => $out::Code(Box::new(move |f| {
                 let $x = a(f);
                 $body
             })),
-            (CF::Const($x), CF::Code(b)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Const($x), FloatExpr::Code(b)) => $out::Code(Box::new(move |f| {
                 let $y = b(f);
                 $body
             })),
-            (CF::Code(a), CF::Slot(j)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Code(a), FloatExpr::Slot(j)) => $out::Code(Box::new(move |f| {
                 let $x = a(f);
                 let $y = f.f[j];
                 $body
             })),
-            (CF::Slot(i), CF::Code(b)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Slot(i), FloatExpr::Code(b)) => $out::Code(Box::new(move |f| {
                 let $x = f.f[i];
                 let $y = b(f);
                 $body
             })),
-            (CF::Code(a), CF::Code(b)) => $out::Code(Box::new(move |f| {
+            (FloatExpr::Code(a), FloatExpr::Code(b)) => $out::Code(Box::new(move |f| {
                 let $x = a(f);
                 let $y = b(f);
                 $body
@@ -228,33 +228,41 @@ macro_rules! specialise {
 pub(crate) use specialise;
 
 /// `a op b` on floats.
-pub(crate) fn float_arith(op: BinOp, a: CF, b: CF) -> CF {
+pub(crate) fn float_arith(op: BinOp, a: FloatExpr, b: FloatExpr) -> FloatExpr {
     match op {
-        BinOp::Add => specialise!(CF, a, b, |x, y| x + y),
-        BinOp::Sub => specialise!(CF, a, b, |x, y| x - y),
-        BinOp::Mul => specialise!(CF, a, b, |x, y| x * y),
-        BinOp::Div => specialise!(CF, a, b, |x, y| x / y),
-        BinOp::Rem => specialise!(CF, a, b, |x, y| x % y),
-        BinOp::Pow => specialise!(CF, a, b, |x, y| x.powf(y)),
+        BinOp::Add => specialise!(FloatExpr, a, b, |x, y| x + y),
+        BinOp::Sub => specialise!(FloatExpr, a, b, |x, y| x - y),
+        BinOp::Mul => specialise!(FloatExpr, a, b, |x, y| x * y),
+        BinOp::Div => specialise!(FloatExpr, a, b, |x, y| x / y),
+        BinOp::Rem => specialise!(FloatExpr, a, b, |x, y| x % y),
+        BinOp::Pow => specialise!(FloatExpr, a, b, |x, y| x.powf(y)),
         _ => unreachable!("comparisons go through float_compare"),
     }
 }
 
 /// `a op b` comparing floats: an in-place comparison node.
-pub(crate) fn float_compare(op: BinOp, a: CF, b: CF) -> CB {
+pub(crate) fn float_compare(op: BinOp, a: FloatExpr, b: FloatExpr) -> BoolExpr {
     match (a, b) {
-        (CF::Const(x), CF::Const(y)) => CB::Const(compare(op, x, y)),
-        (CF::Slot(s), CF::Const(c)) => CB::SlotCmp(op, s, c),
-        (CF::Const(c), CF::Slot(s)) => CB::SlotCmp(flip(op), s, c),
-        (CF::Norm(b, n), CF::Const(c)) => match NormTest::new(op, c) {
-            Some(t) => CB::NormCmp(b, n, t),
-            None => CB::Cmp(op, Box::new(CF::Norm(b, n)), Box::new(CF::Const(c))),
+        (FloatExpr::Const(x), FloatExpr::Const(y)) => BoolExpr::Const(compare(op, x, y)),
+        (FloatExpr::Slot(s), FloatExpr::Const(c)) => BoolExpr::SlotCmp(op, s, c),
+        (FloatExpr::Const(c), FloatExpr::Slot(s)) => BoolExpr::SlotCmp(flip(op), s, c),
+        (FloatExpr::Norm(b, n), FloatExpr::Const(c)) => match NormTest::new(op, c) {
+            Some(t) => BoolExpr::NormCmp(b, n, t),
+            None => BoolExpr::Cmp(
+                op,
+                Box::new(FloatExpr::Norm(b, n)),
+                Box::new(FloatExpr::Const(c)),
+            ),
         },
-        (CF::Const(c), CF::Norm(b, n)) => match NormTest::new(flip(op), c) {
-            Some(t) => CB::NormCmp(b, n, t),
-            None => CB::Cmp(op, Box::new(CF::Const(c)), Box::new(CF::Norm(b, n))),
+        (FloatExpr::Const(c), FloatExpr::Norm(b, n)) => match NormTest::new(flip(op), c) {
+            Some(t) => BoolExpr::NormCmp(b, n, t),
+            None => BoolExpr::Cmp(
+                op,
+                Box::new(FloatExpr::Const(c)),
+                Box::new(FloatExpr::Norm(b, n)),
+            ),
         },
-        (a, b) => CB::Cmp(op, Box::new(a), Box::new(b)),
+        (a, b) => BoolExpr::Cmp(op, Box::new(a), Box::new(b)),
     }
 }
 
@@ -351,14 +359,14 @@ fn compare(op: BinOp, x: f64, y: f64) -> bool {
 }
 
 /// Integer arithmetic, checked as Rhai checks it.
-pub(crate) fn int_arith(op: BinOp, a: CI, b: CI, span: Span) -> CI {
-    if let (CI::Const(x), CI::Const(y)) = (&a, &b) {
+pub(crate) fn int_arith(op: BinOp, a: IntExpr, b: IntExpr, span: Span) -> IntExpr {
+    if let (IntExpr::Const(x), IntExpr::Const(y)) = (&a, &b) {
         if let Ok(v) = int_op(op, *x, *y, span) {
-            return CI::Const(v);
+            return IntExpr::Const(v);
         }
     }
     let (a, b) = (a.code(), b.code());
-    CI::Code(Box::new(move |f| {
+    IntExpr::Code(Box::new(move |f| {
         let (x, y) = (a(f), b(f));
         match int_op(op, x, y, span) {
             Ok(v) => v,
@@ -391,11 +399,11 @@ pub(crate) fn int_op(op: BinOp, x: i64, y: i64, span: Span) -> Result<i64, ExecE
 }
 
 /// Integer comparison.
-pub(crate) fn int_compare(op: BinOp, a: CI, b: CI) -> CB {
+pub(crate) fn int_compare(op: BinOp, a: IntExpr, b: IntExpr) -> BoolExpr {
     let (a, b) = (a.code(), b.code());
     macro_rules! cmp {
         ($o:tt) => {
-            CB::Code(Box::new(move |f| a(f) $o b(f)))
+            BoolExpr::Code(Box::new(move |f| a(f) $o b(f)))
         };
     }
     match op {

@@ -1,17 +1,17 @@
 //! Vector code. A compiled vector is code that leaves `n` components at
 //! `base`; reading a variable or a `.xyz` of it needs no code at all.
 
-use super::scalar::CF;
+use super::scalar::FloatExpr;
 use super::{Flow, Frame};
 use crate::lang::builtins::{self, UnaryFn};
 use crate::lang::ir::BinOp;
 
 /// Code writing a vector into its destination slots.
-pub(crate) type V = Box<dyn Fn(&mut Frame) -> Flow + Send + Sync>;
+pub(crate) type VectorCode = Box<dyn Fn(&mut Frame) -> Flow + Send + Sync>;
 
 /// Wrap a closure that writes a value as statement-shaped code. Generic,
 /// so `body` is inlined: no extra call.
-pub(crate) fn v(body: impl Fn(&mut Frame) + Send + Sync + 'static) -> V {
+pub(crate) fn v(body: impl Fn(&mut Frame) + Send + Sync + 'static) -> VectorCode {
     Box::new(move |f| {
         body(f);
         Flow::Normal
@@ -20,15 +20,15 @@ pub(crate) fn v(body: impl Fn(&mut Frame) + Send + Sync + 'static) -> V {
 
 /// A compiled vector expression: after `code` runs (if any), the value is
 /// in `f[base .. base + n]`.
-pub(crate) struct CV {
+pub(crate) struct VectorExpr {
     pub base: usize,
     pub n: usize,
-    pub code: Option<V>,
+    pub code: Option<VectorCode>,
 }
 
-impl CV {
-    pub fn at(base: usize, n: usize) -> CV {
-        CV {
+impl VectorExpr {
+    pub fn at(base: usize, n: usize) -> VectorExpr {
+        VectorExpr {
             base,
             n,
             code: None,
@@ -37,18 +37,18 @@ impl CV {
 
     /// Run the code (if any) and return the base.
     #[inline(always)]
-    pub(super) fn eval(code: &Option<V>, f: &mut Frame) {
+    pub(super) fn eval(code: &Option<VectorCode>, f: &mut Frame) {
         if let Some(c) = code {
             c(f);
         }
     }
 
     /// Component `k` as a float.
-    pub fn component(self, k: usize) -> CF {
+    pub fn component(self, k: usize) -> FloatExpr {
         let at = self.base + k;
         match self.code {
-            None => CF::Slot(at),
-            Some(c) => CF::Code(Box::new(move |f| {
+            None => FloatExpr::Slot(at),
+            Some(c) => FloatExpr::Code(Box::new(move |f| {
                 c(f);
                 f.f[at]
             })),
@@ -56,8 +56,8 @@ impl CV {
     }
 
     /// Components `start .. start + len`, sharing the code.
-    pub fn slice(self, start: usize, len: usize) -> CV {
-        CV {
+    pub fn slice(self, start: usize, len: usize) -> VectorExpr {
+        VectorExpr {
             base: self.base + start,
             n: len,
             code: self.code,
@@ -65,7 +65,7 @@ impl CV {
     }
 
     /// Code that computes the vector and copies it to `dst`.
-    pub fn store(self, dst: usize) -> V {
+    pub fn store(self, dst: usize) -> VectorCode {
         let (src, n) = (self.base, self.n);
         match self.code {
             None if src == dst => v(|_: &mut Frame| {}),
@@ -125,8 +125,8 @@ macro_rules! elementwise {
         let (ab, bb) = ($a.base, $b.base);
         let (ac, bc) = ($a.code, $b.code);
         v(move |f: &mut Frame| {
-            CV::eval(&ac, f);
-            CV::eval(&bc, f);
+            VectorExpr::eval(&ac, f);
+            VectorExpr::eval(&bc, f);
             zip_into(f, ab, bb, $dst, $n, |$x, $y| $body);
         })
     }};
@@ -136,12 +136,12 @@ macro_rules! with_scalar {
     ($a:ident, $s:ident, $dst:ident, $n:ident, |$x:ident, $y:ident| $body:expr) => {{
         let (ab, ac) = ($a.base, $a.code);
         match $s {
-            CF::Const($y) => v(move |f: &mut Frame| {
-                CV::eval(&ac, f);
+            FloatExpr::Const($y) => v(move |f: &mut Frame| {
+                VectorExpr::eval(&ac, f);
                 map_into(f, ab, $dst, $n, |$x| $body);
             }),
             other => v(move |f: &mut Frame| {
-                CV::eval(&ac, f);
+                VectorExpr::eval(&ac, f);
                 let $y = other.get(f);
                 map_into(f, ab, $dst, $n, |$x| $body);
             }),
@@ -150,7 +150,7 @@ macro_rules! with_scalar {
 }
 
 /// `a op b` on two vectors, into `dst`.
-pub(crate) fn vec_vec(op: BinOp, a: CV, b: CV, dst: usize) -> CV {
+pub(crate) fn vec_vec(op: BinOp, a: VectorExpr, b: VectorExpr, dst: usize) -> VectorExpr {
     let n = a.n;
     let code = match op {
         BinOp::Add => elementwise!(a, b, dst, n, |x, y| x + y),
@@ -159,7 +159,7 @@ pub(crate) fn vec_vec(op: BinOp, a: CV, b: CV, dst: usize) -> CV {
         BinOp::Div => elementwise!(a, b, dst, n, |x, y| x / y),
         _ => unreachable!("the checker admits + - * / on vectors"),
     };
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(code),
@@ -167,7 +167,13 @@ pub(crate) fn vec_vec(op: BinOp, a: CV, b: CV, dst: usize) -> CV {
 }
 
 /// `a op s` (or `s op a` when `scalar_first`), into `dst`.
-pub(crate) fn vec_scalar(op: BinOp, a: CV, s: CF, scalar_first: bool, dst: usize) -> CV {
+pub(crate) fn vec_scalar(
+    op: BinOp,
+    a: VectorExpr,
+    s: FloatExpr,
+    scalar_first: bool,
+    dst: usize,
+) -> VectorExpr {
     let n = a.n;
     let code = match (op, scalar_first) {
         (BinOp::Add, _) => with_scalar!(a, s, dst, n, |x, y| x + y),
@@ -178,7 +184,7 @@ pub(crate) fn vec_scalar(op: BinOp, a: CV, s: CF, scalar_first: bool, dst: usize
         (BinOp::Div, true) => with_scalar!(a, s, dst, n, |x, y| y / x),
         _ => unreachable!("the checker admits + - * / on vectors"),
     };
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(code),
@@ -186,41 +192,45 @@ pub(crate) fn vec_scalar(op: BinOp, a: CV, s: CF, scalar_first: bool, dst: usize
 }
 
 /// An element-wise map, into `dst`.
-pub(crate) fn map(a: CV, dst: usize, op: impl Fn(f64) -> f64 + Send + Sync + 'static) -> CV {
+pub(crate) fn map(
+    a: VectorExpr,
+    dst: usize,
+    op: impl Fn(f64) -> f64 + Send + Sync + 'static,
+) -> VectorExpr {
     let (n, ab, ac) = (a.n, a.base, a.code);
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(v(move |f: &mut Frame| {
-            CV::eval(&ac, f);
+            VectorExpr::eval(&ac, f);
             map_into(f, ab, dst, n, &op);
         })),
     }
 }
 
 /// A unary builtin on each component.
-pub(crate) fn unary(u: UnaryFn, a: CV, dst: usize) -> CV {
+pub(crate) fn unary(u: UnaryFn, a: VectorExpr, dst: usize) -> VectorExpr {
     map(a, dst, move |x| u.apply(x))
 }
 
 /// A bound for clip/min/max: a scalar or a vector.
 pub(crate) enum Operand {
-    S(CF),
-    V(CV),
+    Scalar(FloatExpr),
+    Vector(VectorExpr),
 }
 
 impl Operand {
     /// Code that makes the operand readable, and how to read component k.
-    fn split(self) -> (Option<V>, Reader) {
+    fn split(self) -> (Option<VectorCode>, Reader) {
         match self {
-            Operand::S(s) => (None, Reader::Scalar(s)),
-            Operand::V(v) => (v.code, Reader::Vec(v.base)),
+            Operand::Scalar(s) => (None, Reader::Scalar(s)),
+            Operand::Vector(v) => (v.code, Reader::Vec(v.base)),
         }
     }
 }
 
 enum Reader {
-    Scalar(CF),
+    Scalar(FloatExpr),
     Vec(usize),
 }
 
@@ -244,30 +254,30 @@ impl Reader {
 }
 
 /// `clip(a, lo, hi)` per component.
-pub(crate) fn clip(a: CV, lo: Operand, hi: Operand, dst: usize) -> CV {
+pub(crate) fn clip(a: VectorExpr, lo: Operand, hi: Operand, dst: usize) -> VectorExpr {
     let (n, ab, ac) = (a.n, a.base, a.code);
     let (lc, lo) = lo.split();
     let (hc, hi) = hi.split();
     if let (Reader::Scalar(lo), Reader::Scalar(hi)) = (&lo, &hi) {
-        if let (CF::Const(l), CF::Const(h)) = (lo, hi) {
+        if let (FloatExpr::Const(l), FloatExpr::Const(h)) = (lo, hi) {
             let (l, h) = (*l, *h);
-            return CV {
+            return VectorExpr {
                 base: dst,
                 n,
                 code: Some(v(move |f: &mut Frame| {
-                    CV::eval(&ac, f);
+                    VectorExpr::eval(&ac, f);
                     map_into(f, ab, dst, n, |x| builtins::clip(x, l, h));
                 })),
             };
         }
     }
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(v(move |f: &mut Frame| {
-            CV::eval(&ac, f);
-            CV::eval(&lc, f);
-            CV::eval(&hc, f);
+            VectorExpr::eval(&ac, f);
+            VectorExpr::eval(&lc, f);
+            VectorExpr::eval(&hc, f);
             let (l, h) = (lo.prepare(f), hi.prepare(f));
             for k in 0..n {
                 f.f[dst + k] = builtins::clip(f.f[ab + k], lo.get(f, l, k), hi.get(f, h, k));
@@ -277,7 +287,7 @@ pub(crate) fn clip(a: CV, lo: Operand, hi: Operand, dst: usize) -> CV {
 }
 
 /// `min`/`max` with at least one vector operand.
-pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize) -> CV {
+pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize) -> VectorExpr {
     let (ac, a) = a.split();
     let (bc, b) = b.split();
     let op = if is_min {
@@ -285,12 +295,12 @@ pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize
     } else {
         builtins::fmax
     };
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(v(move |f: &mut Frame| {
-            CV::eval(&ac, f);
-            CV::eval(&bc, f);
+            VectorExpr::eval(&ac, f);
+            VectorExpr::eval(&bc, f);
             let (x, y) = (a.prepare(f), b.prepare(f));
             for k in 0..n {
                 f.f[dst + k] = op(a.get(f, x, k), b.get(f, y, k));
@@ -300,11 +310,11 @@ pub(crate) fn min_max(a: Operand, b: Operand, n: usize, is_min: bool, dst: usize
 }
 
 /// `norm(a)`.
-pub(crate) fn norm(a: CV) -> CF {
+pub(crate) fn norm(a: VectorExpr) -> FloatExpr {
     let (n, ab) = (a.n, a.base);
     match a.code {
-        None => CF::Norm(ab, n),
-        Some(c) => CF::Code(Box::new(move |f| {
+        None => FloatExpr::Norm(ab, n),
+        Some(c) => FloatExpr::Code(Box::new(move |f| {
             c(f);
             builtins::norm(&f.f[ab..ab + n])
         })),
@@ -312,11 +322,11 @@ pub(crate) fn norm(a: CV) -> CF {
 }
 
 /// `dot(a, b)`, summed left to right.
-pub(crate) fn dot(a: CV, b: CV) -> CF {
+pub(crate) fn dot(a: VectorExpr, b: VectorExpr) -> FloatExpr {
     let (n, ab, bb, ac, bc) = (a.n, a.base, b.base, a.code, b.code);
-    CF::Code(Box::new(move |f| {
-        CV::eval(&ac, f);
-        CV::eval(&bc, f);
+    FloatExpr::Code(Box::new(move |f| {
+        VectorExpr::eval(&ac, f);
+        VectorExpr::eval(&bc, f);
         let mut s = 0.0;
         for k in 0..n {
             s += f.f[ab + k] * f.f[bb + k];
@@ -326,13 +336,13 @@ pub(crate) fn dot(a: CV, b: CV) -> CF {
 }
 
 /// `normalize(a)`: `a` itself when its norm is 0.
-pub(crate) fn normalize(a: CV, dst: usize) -> CV {
+pub(crate) fn normalize(a: VectorExpr, dst: usize) -> VectorExpr {
     let (n, ab, ac) = (a.n, a.base, a.code);
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(v(move |f: &mut Frame| {
-            CV::eval(&ac, f);
+            VectorExpr::eval(&ac, f);
             let len = builtins::norm(&f.f[ab..ab + n]);
             for k in 0..n {
                 let x = f.f[ab + k];
@@ -343,14 +353,14 @@ pub(crate) fn normalize(a: CV, dst: usize) -> CV {
 }
 
 /// `cross(a, b)`.
-pub(crate) fn cross(a: CV, b: CV, dst: usize) -> CV {
+pub(crate) fn cross(a: VectorExpr, b: VectorExpr, dst: usize) -> VectorExpr {
     let (ab, bb, ac, bc) = (a.base, b.base, a.code, b.code);
-    CV {
+    VectorExpr {
         base: dst,
         n: 3,
         code: Some(v(move |f: &mut Frame| {
-            CV::eval(&ac, f);
-            CV::eval(&bc, f);
+            VectorExpr::eval(&ac, f);
+            VectorExpr::eval(&bc, f);
             let (a0, a1, a2) = (f.f[ab], f.f[ab + 1], f.f[ab + 2]);
             let (b0, b1, b2) = (f.f[bb], f.f[bb + 1], f.f[bb + 2]);
             f.f[dst] = a1 * b2 - a2 * b1;
@@ -362,9 +372,9 @@ pub(crate) fn cross(a: CV, b: CV, dst: usize) -> CV {
 
 /// A vector from scalar components, into `dst`. Components are all
 /// evaluated before any is written, so `v = [v.y, v.x, 0.0]` is safe.
-pub(crate) fn from_components(items: Vec<CF>, dst: usize) -> CV {
+pub(crate) fn from_components(items: Vec<FloatExpr>, dst: usize) -> VectorExpr {
     let n = items.len();
-    let code: V = match <[CF; 3]>::try_from(items) {
+    let code: VectorCode = match <[FloatExpr; 3]>::try_from(items) {
         Ok([a, b, c]) => v(move |f: &mut Frame| {
             let (x, y, z) = (a.get(f), b.get(f), c.get(f));
             f.f[dst] = x;
@@ -379,7 +389,7 @@ pub(crate) fn from_components(items: Vec<CF>, dst: usize) -> CV {
             f.f[dst..dst + n].copy_from_slice(&values[..n]);
         }),
     };
-    CV {
+    VectorExpr {
         base: dst,
         n,
         code: Some(code),
