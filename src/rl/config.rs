@@ -323,19 +323,26 @@ impl TrainConfig {
     /// assert!(TrainConfig::for_algo(Algo::Td3).with_toml("stepz = 5").is_err());
     /// ```
     pub fn with_toml(&self, text: &str) -> Result<Self, ConfigError> {
-        fn merge(into: &mut toml::Table, over: toml::Table) {
+        // Every key must name a setting: a misspelt one would otherwise be
+        // dropped without a word.
+        fn merge(into: &mut toml::Table, over: toml::Table, at: &str) -> Result<(), ConfigError> {
             for (k, v) in over {
+                let path = if at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{at}.{k}")
+                };
                 match (into.get_mut(&k), v) {
-                    (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
-                    (_, v) => {
-                        into.insert(k, v);
-                    }
+                    (None, _) => return Err(ConfigError::UnknownSetting(path)),
+                    (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b, &path)?,
+                    (Some(slot), v) => *slot = v,
                 }
             }
+            Ok(())
         }
         let over: toml::Table = toml::from_str(text)?;
         let mut table = toml::Table::try_from(self)?;
-        merge(&mut table, over);
+        merge(&mut table, over, "")?;
         let cfg: Self = table.try_into()?;
         cfg.validate()?;
         Ok(cfg)
@@ -428,6 +435,9 @@ pub enum ConfigError {
     /// Two settings contradict each other.
     #[error("{0}")]
     Conflict(&'static str),
+    /// A TOML overlay names no setting.
+    #[error("no setting `{0}`")]
+    UnknownSetting(String),
     /// A TOML overlay did not parse or set a wrong type.
     #[error("{0}")]
     Toml(#[from] toml::de::Error),

@@ -253,18 +253,21 @@ fn an_unreachable_server_exits_with_the_failure_status() {
         "[llm]\nbase_url = \"http://127.0.0.1:9/v1\"\nmodel = \"m\"\nmax_retries = 0\ntimeout_secs = 5\n",
     )
     .unwrap();
-    let out = lingo()
-        .args([
-            "generate",
-            "controller",
-            "--env",
-            "PandaReach",
-            "--config",
-            "llm.toml",
-        ])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
+    let generate = |config: &str| {
+        lingo()
+            .args([
+                "generate",
+                "controller",
+                "--env",
+                "PandaReach",
+                "--config",
+                config,
+            ])
+            .current_dir(&dir)
+            .output()
+            .unwrap()
+    };
+    let out = generate("llm.toml");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(3), "{stderr}");
     assert!(stderr.contains("127.0.0.1:9"), "{stderr}");
@@ -274,18 +277,7 @@ fn an_unreachable_server_exits_with_the_failure_status() {
         "[llm]\nbase_url = \"ftp://h\"\nmodel = \"m\"\n",
     )
     .unwrap();
-    let out = lingo()
-        .args([
-            "generate",
-            "controller",
-            "--env",
-            "PandaReach",
-            "--config",
-            "bad.toml",
-        ])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
+    let out = generate("bad.toml");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("must start with http://"));
     let _ = std::fs::remove_dir_all(&dir);
