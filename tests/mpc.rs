@@ -435,3 +435,18 @@ fn every_task_reads_only_metrics_its_robot_records() {
         "{err}"
     );
 }
+
+#[test]
+fn every_robot_has_its_planner_defaults() {
+    for r in Robot::ALL {
+        assert!(
+            lingo::mpc::planner::ROBOT_DEFAULTS
+                .iter()
+                .any(|(x, _)| *x == r),
+            "{r} has no row in ROBOT_DEFAULTS"
+        );
+    }
+    let q = PlannerSettings::for_robot(Robot::Quadruped);
+    let m = PlannerSettings::for_robot(Robot::Manipulator);
+    assert_eq!((q.knots, m.knots), (3, 4));
+}

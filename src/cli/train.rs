@@ -1,7 +1,7 @@
 //! `lingo train`, `lingo eval` and `lingo experiment sample-efficiency`.
 
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
@@ -22,7 +22,7 @@ use lingo::rl::trainer::{evaluate_with, EvalPoint, Event, Stopped};
 use lingo::rl::Trainer;
 use lingo::runtime::Controller;
 
-const CHECKPOINT: &str = "checkpoint.ckpt";
+use lingo::rl::experiment::CHECKPOINT;
 const META: &str = "run.toml";
 const CONTROLLER_COPY: &str = "controller.rhai";
 
@@ -242,7 +242,13 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
                 .with_context(|| format!("copying {} into the run", f.display()))?;
         }
     }
-    let stopped = run_one(&mut trainer, &mut env, teacher.as_mut(), &a.out, true)?;
+    let stopped = run_one(
+        &mut trainer,
+        &mut env,
+        teacher.as_mut().map(|c| c as &mut dyn Teacher),
+        &a.out,
+        true,
+    )?;
     let last = trainer.history().last().cloned();
     if let Some(p) = last {
         println!(
@@ -310,7 +316,7 @@ fn write_meta(out: &Path, task: Task, algo: Algo, dense: bool, cfg: &TrainConfig
 fn run_one(
     t: &mut Trainer,
     env: &mut PandaEnv,
-    teacher: Option<&mut ControllerTeacher<PandaBinding>>,
+    teacher: Option<&mut dyn Teacher>,
     out: &Path,
     verbose: bool,
 ) -> Result<Stopped> {
@@ -327,7 +333,6 @@ fn run_one(
     let mut failure = None;
     let mut reported_errors = t.counters().controller_errors;
     let mut eval_success = t.history().last().map_or(0.0, |p| p.success);
-    let teacher = teacher.map(|c| c as &mut dyn Teacher);
     let stopped = t.run(env, teacher, &mut |t, event| {
         match event {
             Event::Episode => {
@@ -519,34 +524,32 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         controller_alone.success,
         x.knobs.eval_episodes * 2
     );
-    let mut curves: Vec<(String, Vec<experiment::Curve>)> = Vec::new();
-    for &algo in x.algos {
-        let algo: Algo = algo.into();
-        let mut runs = Vec::new();
-        for seed in 0..x.seeds {
-            let dir: PathBuf = x.out.join(format!("{}-seed{seed}", algo.name()));
-            std::fs::create_dir_all(&dir)?;
-            let ckpt = dir.join(CHECKPOINT);
-            // A finished or interrupted run is picked up where it stopped.
-            let mut t = if ckpt.exists() {
-                let mut t = Trainer::load(&ckpt)?;
-                t.set_steps(x.steps.max(t.env_steps()));
-                t
-            } else {
-                let cfg = config(task, algo, x.steps, seed, x.knobs)?;
-                write_meta(&dir, task, algo, false, &cfg)?;
-                Trainer::new(cfg, &env)?
-            };
-            eprintln!("{} seed {seed} → {}", algo.name(), dir.display());
-            let guided = algo.guided().then_some(&mut controller);
-            if run_one(&mut t, &mut env, guided, &dir, false)? == Stopped::Interrupted {
-                println!("interrupted; run the same command again to continue");
-                return Ok(ExitCode::from(130));
-            }
-            runs.push(t.history().iter().map(|p| (p.step, p.success)).collect());
-        }
-        curves.push((algo.name().to_string(), runs));
-    }
+    let algos: Vec<Algo> = x.algos.iter().map(|&a| a.into()).collect();
+    let specs = experiment::runs(x.out, &algos, x.seeds);
+    let curves = experiment::run_all(
+        &specs,
+        x.steps,
+        &mut env,
+        Some(&mut controller as &mut dyn Teacher),
+        |spec| {
+            let cfg = config(task, spec.algo, x.steps, spec.seed, x.knobs)?;
+            write_meta(&spec.dir, task, spec.algo, false, &cfg)?;
+            Ok(cfg)
+        },
+        |spec, t, env, teacher| {
+            eprintln!(
+                "{} seed {} → {}",
+                spec.algo.name(),
+                spec.seed,
+                spec.dir.display()
+            );
+            run_one(t, env, teacher, &spec.dir, false)
+        },
+    )?;
+    let Some(curves) = curves else {
+        println!("interrupted; run the same command again to continue");
+        return Ok(ExitCode::from(130));
+    };
     let table = experiment::summary_table(
         &experiment::Setup {
             env: x.env,

@@ -70,30 +70,13 @@ pub struct PlannerSettings {
     pub threads: usize,
 }
 
-impl Default for PlannerSettings {
-    fn default() -> Self {
-        Self::quadruped()
-    }
-}
-
-impl PlannerSettings {
-    /// A robot's defaults, from the table below.
-    pub fn for_robot(robot: Robot) -> Self {
-        match robot {
-            Robot::Quadruped => Self::quadruped(),
-            Robot::Manipulator => Self::manipulator(),
-        }
-    }
-
-    /// A task's settings: its robot's defaults with the task's TOML on top.
-    pub fn for_task(task: &crate::envs::mujoco::tasks::Task) -> Result<Self, MpcError> {
-        Self::for_robot(task.robot).with_toml(task.planner)
-    }
-
-    /// Defaults for the quadruped (MuJoCo MPC's quadruped task uses a
-    /// similar horizon and a few spline points).
-    pub fn quadruped() -> Self {
-        Self {
+/// Each robot's default settings. The quadruped's horizon and few spline
+/// points are close to MuJoCo MPC's quadruped task; the hand needs a
+/// knot more and wider noise to find grasps.
+pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
+    (
+        Robot::Quadruped,
+        PlannerSettings {
             samples: 24,
             knots: 3,
             horizon: 0.35,
@@ -102,12 +85,11 @@ impl PlannerSettings {
             ilqg_step: 0.01,
             threads: 0,
             method: Method::Sampling,
-        }
-    }
-
-    /// Defaults for the arm and hand.
-    pub fn manipulator() -> Self {
-        Self {
+        },
+    ),
+    (
+        Robot::Manipulator,
+        PlannerSettings {
             samples: 24,
             knots: 4,
             horizon: 0.4,
@@ -116,7 +98,29 @@ impl PlannerSettings {
             ilqg_step: 0.01,
             threads: 0,
             method: Method::Sampling,
-        }
+        },
+    ),
+];
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        Self::for_robot(Robot::Quadruped)
+    }
+}
+
+impl PlannerSettings {
+    /// A robot's defaults, from [`ROBOT_DEFAULTS`].
+    pub fn for_robot(robot: Robot) -> Self {
+        ROBOT_DEFAULTS
+            .iter()
+            .find(|(r, _)| *r == robot)
+            .map(|(_, s)| s.clone())
+            .unwrap_or_else(|| ROBOT_DEFAULTS[0].1.clone())
+    }
+
+    /// A task's settings: its robot's defaults with the task's TOML on top.
+    pub fn for_task(task: &crate::envs::mujoco::tasks::Task) -> Result<Self, MpcError> {
+        Self::for_robot(task.robot).with_toml(task.planner)
     }
 
     /// These settings with the fields a TOML document sets replaced.

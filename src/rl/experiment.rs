@@ -1,10 +1,107 @@
-//! The sample-efficiency experiment's statistics: evaluation curves of
-//! several seeds per algorithm lined up by step mark, summarised as a
-//! table (mean and range per mark) and as bands for a chart. `lingo
-//! experiment sample-efficiency` runs the seeds and prints these.
+//! The sample-efficiency experiment: its runs (every algorithm on every
+//! seed, each in its own directory, resumed from its checkpoint), and
+//! their statistics — evaluation curves lined up by step mark, summarised
+//! as a table (mean and range per mark) and as bands for a chart.
+//! `lingo experiment sample-efficiency` shows progress and prints these.
+
+use std::path::{Path, PathBuf};
+
+use super::config::{Algo, TrainConfig};
+use super::env::Env;
+use super::teacher::Teacher;
+use super::trainer::{Stopped, Trainer};
+use super::RlError;
 
 /// One run's evaluations: step and success rate.
 pub type Curve = Vec<(u64, f64)>;
+
+/// Each algorithm's name and its runs' curves, in run order.
+pub type Curves = Vec<(String, Vec<Curve>)>;
+
+/// A run's checkpoint, in its directory.
+pub const CHECKPOINT: &str = "checkpoint.ckpt";
+
+/// One run of an experiment.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunSpec {
+    /// The algorithm.
+    pub algo: Algo,
+    /// The seed.
+    pub seed: u64,
+    /// Where its checkpoint and files go: `OUT/ALGO-seedK`.
+    pub dir: PathBuf,
+}
+
+/// Every algorithm on seeds `0..seeds`, in that order, under `out`.
+///
+/// ```
+/// use lingo::rl::{config::Algo, experiment::runs};
+/// let r = runs(std::path::Path::new("out"), &[Algo::Td3, Algo::Rlingua], 2);
+/// assert_eq!(r.len(), 4);
+/// assert_eq!(r[1].dir, std::path::Path::new("out/td3-seed1"));
+/// ```
+pub fn runs(out: &Path, algos: &[Algo], seeds: u64) -> Vec<RunSpec> {
+    algos
+        .iter()
+        .flat_map(|&algo| {
+            (0..seeds).map(move |seed| RunSpec {
+                algo,
+                seed,
+                dir: out.join(format!("{}-seed{seed}", algo.name())),
+            })
+        })
+        .collect()
+}
+
+/// Run `specs` in order on `env`, the guided ones with `teacher`. A run
+/// with a checkpoint in its directory is picked up where it stopped (to
+/// at least `steps`); any other starts from `config(spec)`. `train` runs
+/// one trainer to its budget (the caller shows progress and writes its
+/// files). Returns each algorithm's curves, in `specs` order, or `None`
+/// when a run was interrupted: running the same specs again resumes.
+pub fn run_all<En: Env, Er: From<RlError>>(
+    specs: &[RunSpec],
+    steps: u64,
+    env: &mut En,
+    mut teacher: Option<&mut dyn Teacher>,
+    mut config: impl FnMut(&RunSpec) -> Result<TrainConfig, Er>,
+    mut train: impl FnMut(
+        &RunSpec,
+        &mut Trainer,
+        &mut En,
+        Option<&mut dyn Teacher>,
+    ) -> Result<Stopped, Er>,
+) -> Result<Option<Curves>, Er> {
+    let mut curves: Curves = Vec::new();
+    for spec in specs {
+        std::fs::create_dir_all(&spec.dir).map_err(|source| RlError::Io {
+            path: spec.dir.display().to_string(),
+            source,
+        })?;
+        let ckpt = spec.dir.join(CHECKPOINT);
+        let mut t = if ckpt.exists() {
+            let mut t = Trainer::load(&ckpt)?;
+            t.set_steps(steps.max(t.env_steps()));
+            t
+        } else {
+            Trainer::new(config(spec)?, &*env)?
+        };
+        let guided = spec.algo.guided();
+        let teacher: Option<&mut dyn Teacher> = match teacher.as_mut() {
+            Some(t) if guided => Some(&mut **t),
+            _ => None,
+        };
+        if train(spec, &mut t, env, teacher)? == Stopped::Interrupted {
+            return Ok(None);
+        }
+        let curve: Curve = t.history().iter().map(|p| (p.step, p.success)).collect();
+        match curves.last_mut() {
+            Some((name, runs)) if name == spec.algo.name() => runs.push(curve),
+            _ => curves.push((spec.algo.name().to_string(), vec![curve])),
+        }
+    }
+    Ok(Some(curves))
+}
 
 /// A table column: its step and one success rate per run.
 pub type Column = (u64, Vec<f64>);

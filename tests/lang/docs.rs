@@ -97,7 +97,14 @@ fn the_language_reference_constructs_check_and_run() {
                 out[i] *= 0.5;
             }
             let s = if far { 1.0 } else if p > 100.0 { 2.0 } else { PI };
-            out + b + c - d * s
+            let q = -d;
+            q /= 2.0;
+            for i in 0..10 {
+                if i > 2 { break; }
+                q = q * 0.9;
+            }
+            if norm(d) > 100.0 { return zeros(3); }
+            out + b + c - d * s + q
         }";
     let mut ctl =
         lingo::runtime::Controller::compile(src, &schema).unwrap_or_else(|e| panic!("{e}"));
