@@ -52,6 +52,6 @@ pub mod llm;
 pub mod mpc;
 #[cfg(feature = "rl")]
 pub mod rl;
-#[cfg(any(feature = "panda", feature = "mujoco"))]
+#[cfg(any(feature = "mpc", feature = "rl"))]
 mod rng;
 pub mod runtime;

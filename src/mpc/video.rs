@@ -12,7 +12,7 @@
 use std::path::Path;
 
 use super::MpcError;
-use crate::envs::mujoco::{MujocoError, MujocoRobot, Trajectory};
+use crate::envs::mujoco::{MujocoRobot, Trajectory};
 
 /// Why frames could not be rendered or written.
 #[derive(Debug, thiserror::Error)]
@@ -144,6 +144,7 @@ pub fn render(
     picks: &[usize],
     settings: VideoSettings,
 ) -> Result<Frames, MpcError> {
+    use crate::envs::mujoco::MujocoError;
     use mujoco_rs::prelude::{MjData, MjtObjBase, MjvCamera};
     use mujoco_rs::renderer::{MjRenderer, RendererError};
 
