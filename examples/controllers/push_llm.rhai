@@ -3,7 +3,7 @@
 // object, come down, push toward the target. It pushes at full speed
 // (5 cm per step), so the object is struck rather than carried and can
 // overshoot or turn away, or circle between its first two branches:
-// 0.805 of 200 episodes succeed (0.67 before session 9 made blocked
+// 0.805 of 200 episodes succeed (0.67 before commit 381a036 made blocked
 // fingers part of the hand), the imperfect teacher RLingua is meant to
 // improve on. The careful version is push.rhai.
 fn controller(gripper_position, object_position, target_position) {
