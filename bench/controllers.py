@@ -109,6 +109,25 @@ def pick_and_place(i):
     return out
 
 
+def pick_and_place_llm(i):
+    g, w, o, t = i["gripper_position"], i["gripper_finger_distance"], i["object_position"], i["target_position"]
+    out = np.zeros(4)
+    to_object = o - g
+    horizontal = norm(np.array([to_object[0], to_object[1], 0.0]))
+    if w < 0.06 and norm(to_object) < 0.007:
+        out[:3] = clip(t - o, -0.05, 0.05)
+        out[3] = -0.05
+    elif horizontal > 0.02:
+        out[:3] = clip(o + np.array([0.0, 0.0, 0.05]) - g, -0.05, 0.05)
+        out[3] = 0.05
+    elif to_object[2] < -0.01:
+        out[:3] = clip(to_object, -0.05, 0.05)
+        out[3] = 0.05
+    else:
+        out[3] = -0.05
+    return out
+
+
 def _carry(g, w, cube, target):
     out = np.zeros(4)
     opening = 0.055 - w
@@ -177,9 +196,10 @@ def inputs(env_name, obs):
     return i
 
 
-def action(env_name, out):
-    """Displacement / 0.05 m; finger-distance change / 0.2 m, as panda_gym maps it."""
+def action(env_name, out, dtype=np.float32):
+    """Displacement / 0.05 m; finger-distance change / 0.2 m, as panda_gym maps it
+    (in float32, as panda_gym's action space is; float64 replays lingo's exactly)."""
     a = list(np.clip(np.asarray(out[:3]) / 0.05, -1.0, 1.0))
     if env_name in ("PandaPickAndPlace", "PandaStack"):
         a.append(float(np.clip(out[3] / 0.2, -1.0, 1.0)))
-    return np.array(a, dtype=np.float32)
+    return np.array(a, dtype=dtype)

@@ -24,6 +24,7 @@ impl From<panda::EnvError> for EnvError {
             panda::EnvError::Action(why) => EnvError::Action(why),
             panda::EnvError::Diverged(step) => EnvError::Diverged(step),
             panda::EnvError::NotRunning => EnvError::NotRunning,
+            e @ panda::EnvError::Start(_) => EnvError::Env(e.to_string()),
         }
     }
 }

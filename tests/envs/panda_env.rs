@@ -1,6 +1,7 @@
 //! The Gymnasium-like Panda envs: layouts, seeding, rewards, errors.
 
-use lingo::envs::panda::env::{ControlMode, EnvError, PandaEnv, RewardType};
+use lingo::envs::panda::env::{ControlMode, EnvError, PandaEnv, RewardType, Start};
+use lingo::envs::panda::model::PandaModel;
 use lingo::envs::panda::task::{Task, TASKS};
 
 #[test]
@@ -54,6 +55,68 @@ fn seeded_resets_are_reproducible_bit_for_bit() {
     let a = e.reset(Some(1)).0.desired_goal;
     let b = e.reset(Some(2)).0.desired_goal;
     assert_ne!(a, b, "different seeds, different goals");
+}
+
+#[test]
+fn a_given_start_replays_a_seeded_episode_bit_for_bit() {
+    // What the fidelity scripts rely on: the start state a seed gives,
+    // handed back through `reset_to`, is the same episode.
+    for task in TASKS {
+        let mut e = PandaEnv::new(task, RewardType::Sparse, ControlMode::EndEffector);
+        let (o, _) = e.reset(Some(7));
+        let at = if task.gripper_free() { 7 } else { 6 };
+        let start = Start {
+            joints: PandaModel::bundled().neutral,
+            finger_width: 0.0,
+            objects: (0..task.num_objects())
+                .map(|i| std::array::from_fn(|k| o.observation[at + 12 * i + k]))
+                .collect(),
+            desired_goal: o.desired_goal.clone(),
+        };
+        let run = |e: &mut PandaEnv, first: Vec<f64>| {
+            let mut all = first;
+            let mut a = vec![0.4; e.action_dim()];
+            a[2] = -0.8;
+            for _ in 0..15 {
+                let Ok(s) = e.step(&a) else { break };
+                all.extend(&s.obs.observation);
+            }
+            all.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        };
+        let seeded = run(&mut e, o.observation.clone());
+        let given = e.reset_to(&start).unwrap().0.observation;
+        assert_eq!(run(&mut e, given), seeded, "{task:?}");
+    }
+    let mut e = PandaEnv::new(
+        Task::PickAndPlace,
+        RewardType::Sparse,
+        ControlMode::EndEffector,
+    );
+    let (o, _) = e.reset(Some(0));
+    let good = Start {
+        joints: e.joint_angles(),
+        finger_width: 0.06,
+        objects: vec![[0.0, 0.0, 0.02]],
+        desired_goal: o.desired_goal,
+    };
+    assert!(e.reset_to(&good).is_ok());
+    assert!(
+        (e.observe().observation[6] - 0.06).abs() < 1e-4,
+        "the fingers start open"
+    );
+    let mut bad = good.clone();
+    bad.joints[3] = 0.5; // joint 4 must stay below -0.07 rad
+    let err = e.reset_to(&bad).unwrap_err();
+    assert!(
+        matches!(&err, EnvError::Start(m) if m.contains("joint 4")),
+        "{err}"
+    );
+    bad = good.clone();
+    bad.objects[0][1] = f64::NAN;
+    assert!(matches!(e.reset_to(&bad), Err(EnvError::Start(_))));
+    bad = good.clone();
+    bad.finger_width = 0.2;
+    assert!(matches!(e.reset_to(&bad), Err(EnvError::Start(_))));
 }
 
 #[test]

@@ -178,6 +178,18 @@ pub fn run_episode(
     c: &mut crate::runtime::Controller,
     env: &mut super::env::PandaEnv,
     seed: u64,
+    on_step: impl FnMut(&Observation, Option<&super::env::Step>),
+) -> Result<Episode, EpisodeError> {
+    let (obs, _) = env.reset(Some(seed));
+    run_from(c, env, obs, on_step)
+}
+
+/// Run the episode `env` has just been reset into (by a seed or to a
+/// [`Start`](super::env::Start)), from its first observation `obs`.
+pub fn run_from(
+    c: &mut crate::runtime::Controller,
+    env: &mut super::env::PandaEnv,
+    mut obs: Observation,
     mut on_step: impl FnMut(&Observation, Option<&super::env::Step>),
 ) -> Result<Episode, EpisodeError> {
     let task = env.task();
@@ -185,7 +197,6 @@ pub fn run_episode(
     let binding = PandaBinding::new(task, &inputs)
         .map_err(|error| EpisodeError::Controller { step: 0, error })?;
     let mut out = vec![0.0; c.output_width()];
-    let (mut obs, _) = env.reset(Some(seed));
     on_step(&obs, None);
     let mut ret = 0.0;
     loop {

@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::ik::{self, IkSettings};
 use super::model::PandaModel;
-use super::scene::{Scene, SUBSTEPS};
+use super::scene::{Fingers, Scene, SUBSTEPS};
 use super::task::Task;
 
 /// Control period (s): 20 physics steps of 1/500 s.
@@ -84,6 +84,25 @@ pub enum EnvError {
     /// `step` before `reset`, or after the episode ended.
     #[error("the episode is over or not started; call reset")]
     NotRunning,
+    /// A start state for [`PandaEnv::reset_to`] that the task cannot take.
+    #[error("bad start state: {0}")]
+    Start(String),
+}
+
+/// A start state given rather than sampled from a seed: the arm's joints,
+/// the finger width, the objects' centres and the goal. Replaying another
+/// simulator's recorded actions from the state it started in is how
+/// `bench/grasp_fidelity.py` compares the two.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Start {
+    /// Arm joint angles (rad), within their limits.
+    pub joints: [f64; 7],
+    /// Finger width (m, 0 to 0.08); ignored when the task blocks the fingers.
+    pub finger_width: f64,
+    /// Each object's centre (m), upright, at rest.
+    pub objects: Vec<[f64; 3]>,
+    /// The goal, as long as the task's.
+    pub desired_goal: Vec<f64>,
 }
 
 /// One of the five tasks on rapier.
@@ -169,6 +188,92 @@ impl PandaEnv {
             is_success: self.is_success(&obs.achieved_goal),
         };
         (obs, info)
+    }
+
+    /// Start an episode from a given state instead of a seed's.
+    ///
+    /// ```
+    /// use lingo::envs::panda::{env::*, task::Task};
+    /// let mut env = PandaEnv::new(Task::Push, RewardType::Sparse, ControlMode::EndEffector);
+    /// let (obs, _) = env.reset(Some(3));
+    /// let start = Start {
+    ///     joints: env.joint_angles(),
+    ///     finger_width: 0.0,
+    ///     objects: vec![[0.1, 0.05, 0.02]],
+    ///     desired_goal: obs.desired_goal.clone(),
+    /// };
+    /// let (obs, _) = env.reset_to(&start).unwrap();
+    /// assert!((obs.observation[6] - 0.1).abs() < 1e-6);
+    /// assert!(env.reset_to(&Start { objects: vec![], ..start }).is_err());
+    /// ```
+    pub fn reset_to(&mut self, start: &Start) -> Result<(Observation, Info), EnvError> {
+        let task = self.task;
+        let bad = |what: String| Err(EnvError::Start(what));
+        if start.objects.len() != task.num_objects() {
+            return bad(format!(
+                "{} objects, {} has {}",
+                start.objects.len(),
+                task.env_name(),
+                task.num_objects()
+            ));
+        }
+        if start.desired_goal.len() != task.goal_dim() {
+            return bad(format!(
+                "a goal of {} components, {} expects {}",
+                start.desired_goal.len(),
+                task.env_name(),
+                task.goal_dim()
+            ));
+        }
+        let numbers = start.joints.iter().chain(start.objects.iter().flatten());
+        if !numbers
+            .chain(&start.desired_goal)
+            .chain([&start.finger_width])
+            .all(|x| x.is_finite())
+        {
+            return bad("a non-finite number".into());
+        }
+        for (i, (q, j)) in start.joints.iter().zip(&self.model.joints).enumerate() {
+            if !(j.lower..=j.upper).contains(q) {
+                return bad(format!(
+                    "joint {} at {q} rad, outside [{}, {}]",
+                    i + 1,
+                    j.lower,
+                    j.upper
+                ));
+            }
+        }
+        let travel = 2.0 * self.model.hand.finger_travel;
+        if !(0.0..=travel).contains(&start.finger_width) {
+            return bad(format!(
+                "finger width {} m, outside [0, {travel}]",
+                start.finger_width
+            ));
+        }
+        // The task's own objects (shape, mass, friction), moved.
+        let (mut objects, _) = task.sample(&mut ChaCha8Rng::seed_from_u64(0));
+        for (o, p) in objects.iter_mut().zip(&start.objects) {
+            o.position = Vector3::from(*p);
+        }
+        let fingers = match task.fingers() {
+            Fingers::Moving(_) => Fingers::Moving(start.finger_width),
+            Fingers::Blocked => Fingers::Blocked,
+        };
+        self.scene = Scene::new(&start.joints, fingers, task.table(), &objects);
+        self.goal = start.desired_goal.clone();
+        self.steps = 0;
+        self.running = true;
+        self.q_target = start.joints;
+        let obs = self.observe();
+        let info = Info {
+            is_success: self.is_success(&obs.achieved_goal),
+        };
+        Ok((obs, info))
+    }
+
+    /// The arm's joint angles (rad), as the physics has them now.
+    pub fn joint_angles(&self) -> [f64; 7] {
+        self.scene.joint_angles()
     }
 
     /// Apply one action for one control period.

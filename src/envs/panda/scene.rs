@@ -610,9 +610,6 @@ impl Scene {
     }
 }
 
-/// A finger's collider in its own frame (origin on the pad at the grasp
-/// point's height): the convex hull of the profile's sections, its back
-/// toward `side` along y.
 /// Enable (`Some`) or disable a joint's limit on one axis.
 fn set_limit(
     joints: &mut MultibodyJointSet,
@@ -630,6 +627,9 @@ fn set_limit(
     }
 }
 
+/// A finger's collider in its own frame (origin on the pad at the grasp
+/// point's height): the convex hull of the profile's sections, its back
+/// toward `side` along y.
 fn finger_collider(profile: &[FingerSection], side: f64, grasp_offset: f64) -> ColliderBuilder {
     let points: Vec<Point<f32>> = profile
         .iter()
