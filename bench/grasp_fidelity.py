@@ -228,7 +228,6 @@ def show(title, key_name, ours, theirs, stats):
     for name, _ in stats:
         head += f" | {name + ' pg':>14} {'lingo':>9} {'ratio':>6}"
     print(head)
-    worst = 0.0
     for key in sorted(theirs):
         row = f"{str(key):>16}"
         for _, fn in stats:
@@ -236,7 +235,15 @@ def show(title, key_name, ours, theirs, stats):
             r = ratio(b, a)
             row += f" | {a:14.4f} {b:9.4f} {r:6.2f}"
         print(row)
-    return worst
+
+
+def both(env_name, episodes, figures, starts):
+    """The figures of the same episodes on panda_gym and on lingo."""
+    pg = PandaGym(env_name)
+    eps = episodes(pg, starts)
+    theirs = figures([pg.replay(s, a) for s, a, *_ in eps], eps)
+    ours = figures(lingo_replay(env_name, [(s, a) for s, a, *_ in eps]), eps)
+    return theirs, ours
 
 
 def within(a, b, tol):
@@ -287,10 +294,7 @@ def main():
                     misses.append(f"slip p{pct} at {s}")
 
     if "push" in only:
-        pg = PandaGym("PandaPush")
-        eps = push_episodes(pg, args.starts)
-        theirs = push_figures([pg.replay(s, a) for s, a, *_ in eps], eps)
-        ours = push_figures(lingo_replay("PandaPush", [(s, a) for s, a, *_ in eps]), eps)
+        theirs, ours = both("PandaPush", push_episodes, push_figures, args.starts)
         show("push: cube travel per hand travel, sideways drift (m), yaw (rad)", "speed", ours, theirs, [
             ("ratio50", lambda f: q(f["ratio"], 50)), ("ratio10", lambda f: q(f["ratio"], 10)),
             ("off50", lambda f: q(f["off"], 50)), ("off90", lambda f: q(f["off"], 90)),
@@ -298,30 +302,21 @@ def main():
         ])
 
     if "slide" in only:
-        pg = PandaGym("PandaSlide")
-        eps = slide_episodes(pg, args.starts)
-        theirs = slide_figures([pg.replay(s, a) for s, a, *_ in eps], eps)
-        ours = slide_figures(lingo_replay("PandaSlide", [(s, a) for s, a, *_ in eps]), eps)
+        theirs, ours = both("PandaSlide", slide_episodes, slide_figures, args.starts)
         show("slide: puck slide distance (m) and top speed (m/s) after a strike", "strike", ours, theirs, [
             ("slide50", lambda f: q(f["slide"], 50)), ("slide10", lambda f: q(f["slide"], 10)),
             ("slide90", lambda f: q(f["slide"], 90)), ("speed50", lambda f: q(f["speed"], 50)),
         ])
 
     if "stack" in only:
-        pg = PandaGym("PandaStack")
-        eps = stack_episodes(pg, args.starts)
-        theirs = stack_figures([pg.replay(s, a) for s, a, *_ in eps], eps)
-        ours = stack_figures(lingo_replay("PandaStack", [(s, a) for s, a, *_ in eps]), eps)
+        theirs, ours = both("PandaStack", stack_episodes, stack_figures, args.starts)
         show("stack: a cube lowered onto another and released", "", ours, theirs, [
             ("on_top", lambda f: float(np.mean(f["on_top"]))), ("off50", lambda f: q(f["offset"], 50)),
             ("off90", lambda f: q(f["offset"], 90)),
         ])
 
     if "arm" in only:
-        pg = PandaGym("PandaReach")
-        eps = arm_episodes(pg, args.starts)
-        theirs = arm_figures([pg.replay(s, a) for s, a, *_ in eps], eps)
-        ours = arm_figures(lingo_replay("PandaReach", [(s, a) for s, a, *_ in eps]), eps)
+        theirs, ours = both("PandaReach", arm_episodes, arm_figures, args.starts)
         show("arm: travel per commanded travel at the end and after the moves, overshoot (m)", "action", ours,
              theirs, [
                  ("end50", lambda f: q(f["gain"], 50)), ("moved50", lambda f: q(f["lag"], 50)),
