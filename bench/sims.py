@@ -103,24 +103,24 @@ class PandaGym:
         return out
 
 
-def lingo_run(env_name, program, starts):
-    """A lingo program run closed-loop from each start: per start, the
-    observations, the desired goal and the success."""
-    lines = "".join(json.dumps({"env": env_name, "start": s, "program": program}) + "\n" for s in starts)
+def _lingo(episodes, what):
+    """Each episode (a dict of the replay tool's fields) on lingo; its result."""
+    lines = "".join(json.dumps(e) + "\n" for e in episodes)
     out = subprocess.run([str(REPLAY)], input=lines, capture_output=True, text=True, check=True).stdout
     results = [json.loads(line) for line in out.splitlines()]
     for r in results:
         if r.get("error"):
-            raise RuntimeError(f"lingo run of {program}: {r['error']}")
+            raise RuntimeError(f"{what}: {r['error']}")
     return results
+
+
+def lingo_run(env_name, program, starts):
+    """A lingo program run closed-loop from each start: per start, the
+    observations, the desired goal and the success."""
+    return _lingo([{"env": env_name, "start": s, "program": program} for s in starts], f"lingo run of {program}")
 
 
 def lingo_replay(env_name, episodes):
     """Each (start, actions) on lingo; the observations of each."""
-    lines = "".join(json.dumps({"env": env_name, "start": s, "actions": a}) + "\n" for s, a in episodes)
-    out = subprocess.run([str(REPLAY)], input=lines, capture_output=True, text=True, check=True).stdout
-    results = [json.loads(line) for line in out.splitlines()]
-    for r in results:
-        if r.get("error"):
-            raise RuntimeError(f"lingo replay: {r['error']}")
+    results = _lingo([{"env": env_name, "start": s, "actions": a} for s, a in episodes], "lingo replay")
     return [r["observations"] for r in results]
