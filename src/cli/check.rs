@@ -23,7 +23,8 @@ struct Checked {
 
 fn check_file(path: &Path, schema: &Schema) -> Result<Checked> {
     let text = super::read_text(path)?;
-    let c = lingo::runtime::check_answer(&text, schema);
+    let mut c = lingo::runtime::check_answer(&text, schema);
+    super::suggest_schemas(&c.program, &mut c.result.diagnostics);
     // Show only the start of an oversized file: the renderer prints whole lines.
     let text = if text.len() > lingo::runtime::MAX_ANSWER_BYTES {
         excerpt(&text)
@@ -142,7 +143,11 @@ pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
         )?;
         return Ok(ExitCode::from(1));
     }
-    let (fixed, applied) = fix::fix_all(&c.program, schema, 16);
+    let fix::Fixed {
+        text: fixed,
+        applied,
+        map,
+    } = fix::fix_all_mapped(&c.program, schema, 16);
     let after = check_source(&fixed, schema);
     if write {
         let mut text = c.text.clone();
@@ -166,11 +171,14 @@ pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
     if after.is_ok() {
         return Ok(ExitCode::SUCCESS);
     }
-    let remaining: Vec<Diagnostic> = after
+    // Reported at the lines of the file as given, not of the fixed text.
+    let mut remaining: Vec<Diagnostic> = after
         .diagnostics
         .into_iter()
         .filter(Diagnostic::is_error)
+        .map(|d| d.map_spans(|s| map.span_to_original(s)).shifted(c.offset))
         .collect();
+    super::suggest_schemas(&fixed, &mut remaining);
     eprintln!(
         "{} error{} need a person (or the model):",
         remaining.len(),
@@ -178,8 +186,8 @@ pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
     );
     diagnostic::render_human(
         &mut std::io::stderr().lock(),
-        "<fixed>",
-        &fixed,
+        &path.display().to_string(),
+        &c.text,
         &remaining,
         false,
     )?;

@@ -221,6 +221,29 @@ pub fn read_text(path: &Path) -> Result<String> {
     utf8(path, read_limited(path, limit, "a program or an answer")?)
 }
 
+/// Name the bundled schemas a program looks written for, on the check's
+/// "written for another schema" diagnostic.
+pub fn suggest_schemas(program: &str, diagnostics: &mut [lingo::lang::diagnostic::Diagnostic]) {
+    use lingo::lang::diagnostic::Code;
+    let Some(d) = diagnostics.iter_mut().find(|d| d.code == Code::WrongSchema) else {
+        return;
+    };
+    let fits = lingo::envs::schemas_declaring(program);
+    if !fits.is_empty() {
+        d.help.insert(
+            0,
+            format!(
+                "its calls are all in {}: try `--schema {}`",
+                fits.iter()
+                    .map(|s| format!("`{s}`"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                fits[0]
+            ),
+        );
+    }
+}
+
 /// A program that checked, as typed IR: compiled without checking again.
 pub struct CheckedProgram {
     /// The checked program.
@@ -232,7 +255,8 @@ pub struct CheckedProgram {
 pub fn checked_program(path: &Path, schema: &Schema) -> Result<CheckedProgram> {
     let text = read_text(path)?;
     let name = path.display().to_string();
-    let checked = lingo::runtime::check_answer(&text, schema);
+    let mut checked = lingo::runtime::check_answer(&text, schema);
+    suggest_schemas(&checked.program, &mut checked.result.diagnostics);
     let Some(program) = checked.result.program.clone() else {
         lingo::lang::diagnostic::render_human(
             &mut std::io::stderr(),

@@ -50,6 +50,30 @@ pub fn schema(name: &str) -> Option<Schema> {
         .map(|(_, build)| build())
 }
 
+/// The bundled reward schemas a reward program's calls all exist in: what to suggest
+/// when a check says the program looks written for another schema
+/// ([`Code::WrongSchema`](crate::lang::diagnostic::Code::WrongSchema)).
+///
+/// ```
+/// let program = "reset_reward();\nset_l2_distance_reward(\"palm\", \"apple\");\nexecute_plan(2);";
+/// assert_eq!(lingo::envs::schemas_declaring(program), ["manipulator-reward"]);
+/// ```
+pub fn schemas_declaring(program: &str) -> Vec<&'static str> {
+    use crate::lang::diagnostic::Code;
+    SCHEMAS
+        .iter()
+        .filter(|(_, build)| {
+            let schema = build();
+            schema.kind == crate::lang::schema::ProgramKind::Reward
+                && crate::lang::check_source(program, &schema)
+                    .diagnostics
+                    .iter()
+                    .all(|d| !matches!(d.code, Code::UnknownFunction | Code::WrongSchema))
+        })
+        .map(|(name, _)| *name)
+        .collect()
+}
+
 /// The MuJoCo robots of Language to Rewards.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Robot {

@@ -156,6 +156,8 @@ codes! {
     VectorTooLarge = "E0241", "vector too large";
     /// A helper called with more distinct argument types than lingo types.
     TooManyInstances = "E0242", "helper typed too many ways";
+    /// Most calls of a reward program are unknown to the schema.
+    WrongSchema = "E0243", "program for another schema";
     /// A helper function no one calls.
     UnusedFunction = "W0300", "unused function";
     /// An argument is set to a value outside its documented range.
@@ -327,14 +329,20 @@ impl Diagnostic {
     }
 
     /// The same diagnostic with every span moved right by `by` bytes.
-    pub fn shifted(mut self, by: usize) -> Self {
-        self.span = self.span.shifted(by);
+    pub fn shifted(self, by: usize) -> Self {
+        self.map_spans(|s| s.shifted(by))
+    }
+
+    /// The same diagnostic with `f` applied to every span (its labels' and
+    /// its fixes' too): to report it against another text.
+    pub fn map_spans(mut self, f: impl Fn(Span) -> Span) -> Self {
+        self.span = f(self.span);
         for label in &mut self.labels {
-            label.span = label.span.shifted(by);
+            label.span = f(label.span);
         }
         for fix in &mut self.fixes {
             for edit in &mut fix.edits {
-                edit.span = edit.span.shifted(by);
+                edit.span = f(edit.span);
             }
         }
         self

@@ -2,11 +2,19 @@
 
 use super::diagnostic::{Applicability, Diagnostic, Edit};
 use super::schema::Schema;
+use super::source::Span;
 
 /// Apply every machine-applicable fix of `diagnostics` to `text`. Edits
 /// that overlap an earlier one are skipped (a later round picks them up).
 /// Returns the new text and how many fixes were applied.
 pub fn apply(text: &str, diagnostics: &[Diagnostic]) -> (String, usize) {
+    let (out, count, _) = apply_recorded(text, diagnostics);
+    (out, count)
+}
+
+/// [`apply`], also returning the edits made (their spans in `text` and
+/// the length of what replaced each), in order.
+fn apply_recorded(text: &str, diagnostics: &[Diagnostic]) -> (String, usize, Vec<(Span, usize)>) {
     let mut fixes: Vec<&Vec<Edit>> = diagnostics
         .iter()
         .flat_map(|d| d.fixes.iter().take(1))
@@ -35,6 +43,7 @@ pub fn apply(text: &str, diagnostics: &[Diagnostic]) -> (String, usize) {
     }
     accepted.sort_by_key(|e| (e.span.start, e.span.end));
     let mut out = String::with_capacity(text.len());
+    let mut made = Vec::with_capacity(accepted.len());
     let mut at = 0;
     for e in accepted {
         if e.span.start < at || e.span.end > text.len() {
@@ -42,10 +51,73 @@ pub fn apply(text: &str, diagnostics: &[Diagnostic]) -> (String, usize) {
         }
         out.push_str(&text[at..e.span.start]);
         out.push_str(&e.replacement);
+        made.push((e.span, e.replacement.len()));
         at = e.span.end;
     }
     out.push_str(&text[at..]);
-    (out, count)
+    (out, count, made)
+}
+
+/// A fixed program, and where its text came from.
+#[derive(Clone, Debug, Default)]
+pub struct Fixed {
+    /// The program after every fix.
+    pub text: String,
+    /// How many fixes were applied.
+    pub applied: usize,
+    /// Offsets in `text` back to the program before the fixes.
+    pub map: OffsetMap,
+}
+
+/// Maps byte offsets in a fixed program back to the program it was fixed
+/// from, so what is left to report points at the lines a person wrote.
+///
+/// ```
+/// let schema = lingo::envs::schema("panda-reach").unwrap();
+/// let text = "fn controller(gripper_position) {\n    # aim\n    gripper_position * undefined\n}";
+/// let fixed = lingo::lang::fix::fix_all_mapped(text, &schema, 8);
+/// assert!(fixed.text.contains("// aim"));
+/// let at = fixed.text.find("undefined").unwrap();
+/// assert_eq!(fixed.map.to_original(at), text.find("undefined").unwrap());
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct OffsetMap {
+    /// Per round of fixes, its edits: the replaced span in that round's
+    /// input and the replacement's length, ordered and disjoint.
+    rounds: Vec<Vec<(Span, usize)>>,
+}
+
+impl OffsetMap {
+    /// The offset in the original program of `pos` in the fixed one. An
+    /// offset inside replaced text maps into the text it replaced.
+    pub fn to_original(&self, pos: usize) -> usize {
+        self.rounds
+            .iter()
+            .rev()
+            .fold(pos, |p, edits| before_round(edits, p))
+    }
+
+    /// [`to_original`](Self::to_original) on both ends of a span.
+    pub fn span_to_original(&self, span: Span) -> Span {
+        let start = self.to_original(span.start);
+        Span::new(start, self.to_original(span.end).max(start))
+    }
+}
+
+fn before_round(edits: &[(Span, usize)], pos: usize) -> usize {
+    // How much longer the text after the fixes is, up to here.
+    let mut grown: isize = 0;
+    for &(old, new_len) in edits {
+        let new_start = old.start.saturating_add_signed(grown);
+        if pos < new_start {
+            break;
+        }
+        if pos < new_start + new_len {
+            return old.start + (pos - new_start).min(old.end - old.start);
+        }
+        grown += new_len as isize - (old.end - old.start) as isize;
+    }
+    pos.saturating_add_signed(-grown)
 }
 
 /// Check, fix, and check again until no machine-applicable fix is left
@@ -65,23 +137,32 @@ pub fn apply(text: &str, diagnostics: &[Diagnostic]) -> (String, usize) {
 /// [`badness`]): a fix that lands in the wrong place is dropped, never
 /// written.
 pub fn fix_all(text: &str, schema: &Schema, rounds: usize) -> (String, usize) {
-    let mut current = text.to_string();
-    let mut result = super::check_source(&current, schema);
-    let mut total = 0;
+    let fixed = fix_all_mapped(text, schema, rounds);
+    (fixed.text, fixed.applied)
+}
+
+/// [`fix_all`], keeping the map from the fixed text back to `text`.
+pub fn fix_all_mapped(text: &str, schema: &Schema, rounds: usize) -> Fixed {
+    let mut fixed = Fixed {
+        text: text.to_string(),
+        ..Fixed::default()
+    };
+    let mut result = super::check_source(text, schema);
     for _ in 0..rounds {
-        let (next, n) = apply(&current, &result.diagnostics);
+        let (next, n, edits) = apply_recorded(&fixed.text, &result.diagnostics);
         if n == 0 {
             break;
         }
         let next_result = super::check_source(&next, schema);
-        if badness(&next, &next_result) > badness(&current, &result) {
+        if badness(&next, &next_result) > badness(&fixed.text, &result) {
             break;
         }
-        total += n;
-        current = next;
+        fixed.applied += n;
+        fixed.text = next;
+        fixed.map.rounds.push(edits);
         result = next_result;
     }
-    (current, total)
+    fixed
 }
 
 /// How far a program is from checking: a program that does not parse is

@@ -115,6 +115,16 @@ pub(crate) fn lint_tokens(text: &str, all: &[Token]) -> Vec<Diagnostic> {
                 i = j + 1;
                 continue;
             }
+            // `let x = None;`: the checker fixes it to the zero of the
+            // type `x` is later assigned, which `()` is not.
+            (TokKind::Ident, "None")
+                if i >= 3
+                    && s(&code[i - 3]) == "let"
+                    && code[i - 2].kind == TokKind::Ident
+                    && s(&code[i - 1]) == "="
+                    && code
+                        .get(i + 1)
+                        .is_none_or(|n| s(n) == ";" || n.line != t.line) => {}
             (TokKind::Ident, "None") => out.push(
                 Diagnostic::error(
                     Code::PythonNone,

@@ -341,3 +341,43 @@ fn explain_prints_a_code_and_check_points_to_it() {
         "{text}"
     );
 }
+
+#[test]
+fn fix_reports_what_is_left_at_the_answers_own_lines_and_never_renames_across_schemas() {
+    let answer = scratch(
+        "left.md",
+        "Here is the controller:\n\n```python\nfn controller(gripper_position, target_position) {\n    \
+         # head to the target\n    let d = target_position - gripper_position\n    \
+         d * undefined_gain\n}\n```\n",
+    );
+    let out = lingo(&["fix", answer.to_str().unwrap(), "--schema", "panda-reach"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let at = format!("{}:7:9", answer.display());
+    assert!(stderr.contains(&at), "{stderr}");
+    assert!(!stderr.contains("<fixed>"), "{stderr}");
+
+    let reward = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/rewards/manipulator_lift_apple.rhai");
+    let copy = scratch(
+        "lift_apple.rhai",
+        &std::fs::read_to_string(&reward).unwrap(),
+    );
+    let out = lingo(&[
+        "fix",
+        copy.to_str().unwrap(),
+        "--schema",
+        "quadruped-reward",
+        "--write",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        std::fs::read_to_string(&copy).unwrap(),
+        std::fs::read_to_string(&reward).unwrap()
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("error[E0243]") && stderr.contains("try `--schema manipulator-reward`"),
+        "{stderr}"
+    );
+}

@@ -11,6 +11,7 @@ mod corpus;
 mod differential;
 mod docs;
 mod explain;
+mod fixes;
 mod grammar;
 mod hostile;
 mod schema;

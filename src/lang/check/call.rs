@@ -12,6 +12,17 @@ use crate::lang::schema::{FunctionDecl, FunctionKind, ValueType};
 use crate::lang::source::Span;
 use crate::lang::types::{Ty, MAX_VECTOR_DIM};
 
+/// What an argument of an unknown call looks like, to match it against
+/// the signatures of the names it may have meant.
+enum ArgShape {
+    /// A string literal: an entity name.
+    Name,
+    /// `()`: an unset optional argument.
+    Unset,
+    /// A value of this type.
+    Value(Ty),
+}
+
 impl<'a> Checker<'a> {
     /// Check a call. `receiver` is the value before the dot of a method
     /// call (`v.norm()` is `norm(v)`, as in Rhai).
@@ -87,8 +98,36 @@ impl<'a> Checker<'a> {
         if let Some(i) = self.schema.functions.iter().position(|f| f.name == name) {
             return self.schema_call(cx, i, &fc.args, receiver, span);
         }
-        // Unknown: still check arguments for their own errors.
-        let _ = self.args(cx, &fc.args, receiver);
+        self.unknown_call(cx, name, fc, receiver, span)
+    }
+
+    /// A call of a function nobody declares. Its arguments are still
+    /// checked for their own errors, except string literals: those are
+    /// probably entity names of the function the program meant. A "did you
+    /// mean" is an automatic fix only when the candidate accepts these
+    /// arguments; a name that is merely close is a help line, since
+    /// `fix --write` once turned `set_l2_distance_reward("palm", "apple")`
+    /// into `tan("palm", "apple")`.
+    fn unknown_call(
+        &mut self,
+        cx: &mut FnCx,
+        name: &str,
+        fc: &'a FnCallExpr,
+        receiver: Option<TExpr>,
+        span: Span,
+    ) -> TExpr {
+        self.unknown_calls.push(name.to_string());
+        let mut shapes: Vec<ArgShape> = receiver
+            .map(|r| ArgShape::Value(r.ty))
+            .into_iter()
+            .collect();
+        for a in &fc.args {
+            shapes.push(match a {
+                RExpr::StringConstant(..) => ArgShape::Name,
+                RExpr::Unit(_) => ArgShape::Unset,
+                _ => ArgShape::Value(self.expr(cx, a).ty),
+            });
+        }
         let mut d = Diagnostic::error(
             Code::UnknownFunction,
             span,
@@ -102,17 +141,24 @@ impl<'a> Checker<'a> {
             candidates.extend(self.schema.functions.iter().map(|f| f.name.as_str()));
             candidates.extend(self.fns.keys().map(String::as_str));
         }
-        let alias = ALIASES.iter().find(|(a, _)| *a == name).map(|(_, b)| *b);
-        if let Some(target) = alias
-            .filter(|t| *t != "zeros")
-            .or_else(|| nearest(name, &candidates))
-        {
-            let target = target.to_string();
-            d = d.with_fix(
-                format!("did you mean `{target}`?"),
-                Span::new(span.start, span.start + name.len()),
-                target,
-            );
+        let alias = ALIASES
+            .iter()
+            .find(|(a, _)| *a == name)
+            .map(|(_, b)| *b)
+            .filter(|t| *t != "zeros");
+        let accepts = |c: &str| self.accepts(c, &shapes);
+        let compatible: Vec<&str> = candidates.iter().copied().filter(|c| accepts(c)).collect();
+        let fix = alias
+            .filter(|a| accepts(a))
+            .or_else(|| nearest(name, &compatible));
+        let name_span = Span::new(span.start, span.start + name.len());
+        if let Some(target) = fix {
+            d = d.with_fix(format!("did you mean `{target}`?"), name_span, target);
+        } else if let Some(close) = alias.or_else(|| nearest(name, &candidates)) {
+            d = d.with_help(format!(
+                "`{close}` has a similar name but does not take these arguments: {}",
+                self.signature_of(close)
+            ));
         } else {
             d = d.with_help(
                 "`lingo schema NAME --format md` lists every function a program may call",
@@ -120,6 +166,71 @@ impl<'a> Checker<'a> {
         }
         self.error(d);
         error_expr(span)
+    }
+
+    /// Whether `callee` (a builtin, schema function or helper) accepts a
+    /// call with arguments of these shapes.
+    fn accepts(&self, callee: &str, args: &[ArgShape]) -> bool {
+        use ArgShape::{Name, Unset, Value};
+        let num = |a: &ArgShape| matches!(a, Value(t) if t.is_scalar_number() || *t == Ty::Error);
+        let vec = |a: &ArgShape| matches!(a, Value(Ty::Vec(_) | Ty::Error));
+        let num_or_vec = |a: &ArgShape| num(a) || vec(a);
+        if let Some(b) = builtins::lookup(callee) {
+            return match (b, args) {
+                (Builtin::Zeros, [Value(Ty::Int | Ty::Error)]) => true,
+                (Builtin::Vec3, [x, y, z]) => num(x) && num(y) && num(z),
+                (Builtin::Norm | Builtin::Normalize, [v]) => vec(v),
+                (Builtin::Dot, [a, b]) => vec(a) && vec(b),
+                (Builtin::Cross, [a, b]) => [a, b]
+                    .iter()
+                    .all(|v| matches!(v, Value(Ty::Vec(3) | Ty::Error))),
+                (Builtin::Clip, [x, lo, hi]) => num_or_vec(x) && num_or_vec(lo) && num_or_vec(hi),
+                (Builtin::Min | Builtin::Max, [a, b]) => num_or_vec(a) && num_or_vec(b),
+                (Builtin::Atan2, [y, x]) => num(y) && num(x),
+                (Builtin::Unary(_), [x]) => num_or_vec(x),
+                _ => false,
+            };
+        }
+        if let Some(decl) = self.schema.functions.iter().find(|f| f.name == callee) {
+            if args.len() < decl.min_arity() || args.len() > decl.params.len() {
+                return false;
+            }
+            return decl.params.iter().zip(args).all(|(p, a)| match (a, &p.ty) {
+                (Name, ValueType::Name(_)) => true,
+                (Unset, _) => p.optional,
+                (Value(Ty::Error), _) => true,
+                (Value(t), want) => {
+                    !matches!(want, ValueType::Name(_)) && t.coerces_to(self.schema.ty(want))
+                }
+                (Name, _) => false,
+            });
+        }
+        match self.fns.get(callee) {
+            Some(f) => {
+                f.params.len() == args.len()
+                    && args.iter().all(|a| matches!(a, Value(t) if *t != Ty::Unit))
+            }
+            None => false,
+        }
+    }
+
+    /// How `callee` is called, for a help line.
+    fn signature_of(&self, callee: &str) -> String {
+        if let Some(b) = BUILTINS.iter().find(|b| b.name == callee) {
+            return format!("`{}`", b.signature);
+        }
+        if let Some(decl) = self.schema.functions.iter().find(|f| f.name == callee) {
+            let params: Vec<String> = decl
+                .params
+                .iter()
+                .map(|p| format!("{}: {}", p.name, p.ty))
+                .collect();
+            return format!("`{}({})`", decl.name, params.join(", "));
+        }
+        match self.fns.get(callee) {
+            Some(f) => format!("`{}({})`", callee, f.params.join(", ")),
+            None => format!("`{callee}`"),
+        }
     }
 
     fn args(&mut self, cx: &mut FnCx, args: &'a [RExpr], receiver: Option<TExpr>) -> Vec<TExpr> {
@@ -356,6 +467,11 @@ impl<'a> Checker<'a> {
         span: Span,
     ) -> TExpr {
         let decl: FunctionDecl = self.schema.functions[index].clone();
+        // `reset_reward` and `execute_plan` are in every reward schema:
+        // only the other calls say which robot a program is for.
+        if !matches!(decl.kind, FunctionKind::Reset | FunctionKind::Plan) {
+            self.schema_calls += 1;
+        }
         let total = raw.len() + usize::from(receiver.is_some());
         if total < decl.min_arity() || total > decl.params.len() {
             let sig: Vec<String> = decl.params.iter().map(|p| p.name.clone()).collect();

@@ -53,6 +53,11 @@ struct FnCx {
     consts: HashMap<LocalId, i64>,
     /// Span of an integer literal initialising a local, to fix `let x = 0`.
     int_inits: HashMap<LocalId, Span>,
+    /// Locals declared with no value (`let x = ();`, Python's `let x =
+    /// None;`): the span of that initialiser and whether it was `None`.
+    /// The first assignment gives the local its type; the initialiser is
+    /// then fixed to that type's zero.
+    unset: HashMap<LocalId, (Span, bool)>,
     /// Types and spans of every `return`.
     returns: Vec<(Ty, Span)>,
     loop_depth: usize,
@@ -70,6 +75,7 @@ impl FnCx {
             visible: HashMap::new(),
             consts: HashMap::new(),
             int_inits: HashMap::new(),
+            unset: HashMap::new(),
             returns: Vec::new(),
             loop_depth: 0,
             params_close,
@@ -131,6 +137,10 @@ pub(crate) struct Checker<'a> {
     /// "Did you mean" searches left: each compares a name with every
     /// visible one, so thousands of unknown names took minutes.
     suggestions_left: usize,
+    /// Names of the unknown functions called, in order.
+    unknown_calls: Vec<String>,
+    /// Calls of schema functions.
+    schema_calls: usize,
 }
 
 /// Unknown names that get a "did you mean"; past these, a program is not
@@ -154,6 +164,8 @@ pub(crate) fn check(
         used: HashSet::new(),
         diags: Vec::new(),
         suggestions_left: MAX_SUGGESTIONS,
+        unknown_calls: Vec::new(),
+        schema_calls: 0,
     };
     // One AST per script function, sharing the function definitions: the
     // only exact way to reach a body, since rhai does not export the type
@@ -185,6 +197,7 @@ pub(crate) fn check(
         ProgramKind::Reward => (checker.check_reward(&top), Vec::new()),
     };
     checker.warn_unused();
+    checker.wrong_schema();
     let functions: Vec<Function> = checker
         .instances
         .into_iter()
@@ -568,6 +581,7 @@ impl<'a> Checker<'a> {
         self.instances.push(None);
         let mut cx = FnCx::new("main", None, true);
         let checked = self.block(&mut cx, top);
+        self.never_assigned(&mut cx);
         let function = Function {
             name: "main".into(),
             params: Vec::new(),
@@ -769,6 +783,7 @@ impl<'a> Checker<'a> {
             .map(|(p, t)| cx.declare(p, *t, true))
             .collect();
         let checked = self.block(&mut cx, &body);
+        self.never_assigned(&mut cx);
         let ret = self.return_type(&mut cx, &checked);
         let mut body = checked.block;
         stmt::coerce_returns(&mut body, ret);
@@ -780,6 +795,63 @@ impl<'a> Checker<'a> {
             ret,
         });
         Some((index, ret))
+    }
+
+    /// A reward program most of whose calls the schema does not know was
+    /// written for another robot: one diagnostic says so, rather than a
+    /// wall of "cannot find function" whose suggestions cannot be right.
+    fn wrong_schema(&mut self) {
+        if self.schema.kind != ProgramKind::Reward {
+            return;
+        }
+        let unknown = self.unknown_calls.len();
+        if unknown < 2 || unknown <= self.schema_calls {
+            return;
+        }
+        let mut names: Vec<&str> = self.unknown_calls.iter().map(String::as_str).collect();
+        names.sort_unstable();
+        names.dedup();
+        let total = unknown + self.schema_calls;
+        self.error(
+            Diagnostic::error(
+                Code::WrongSchema,
+                Span::new(0, 0),
+                format!(
+                    "{unknown} of the {total} reward-term calls are not in {}: the program looks written for another schema",
+                    self.schema.name
+                ),
+            )
+            .with_label("the whole program")
+            .with_note(format!("unknown: `{}`", names.join("`, `")))
+            .with_help("check it against the schema of the robot it was written for (`lingo schema --list`)"),
+        );
+    }
+
+    /// Locals declared with no value that nothing assigns.
+    fn never_assigned(&mut self, cx: &mut FnCx) {
+        let mut left: Vec<(LocalId, (Span, bool))> = cx.unset.drain().collect();
+        left.sort_by_key(|(_, (span, _))| span.start);
+        for (id, (init, was_none)) in left {
+            let name = &cx.locals[id.0 as usize].name;
+            self.error(
+                Diagnostic::error(
+                    if was_none {
+                        Code::PythonNone
+                    } else {
+                        Code::TypeMismatch
+                    },
+                    init,
+                    format!(
+                        "`{name}` starts as `{}` and is never assigned a value",
+                        if was_none { "None" } else { "()" }
+                    ),
+                )
+                .with_label("no value")
+                .with_help(format!(
+                    "give `{name}` the number, bool or vector it starts with, or remove it"
+                )),
+            );
+        }
     }
 
     fn return_type(&mut self, cx: &mut FnCx, body: &stmt::Checked) -> Ty {
@@ -896,9 +968,17 @@ pub(crate) fn nearest<'n>(name: &str, candidates: &[&'n str]) -> Option<&'n str>
             )
         })
         .filter(|(d, c)| {
+            let c = c.to_ascii_lowercase();
+            // One name inside the other counts only when it is most of
+            // it: `tan` is inside `set_l2_distance_reward`, but not what
+            // it means.
+            let (short, long) = if c.len() <= lower.len() {
+                (c.as_str(), lower.as_str())
+            } else {
+                (lower.as_str(), c.as_str())
+            };
             *d <= (c.len().max(name.len()) / 3).max(1)
-                || c.contains(&lower)
-                || lower.contains(&c.to_ascii_lowercase())
+                || (long.contains(short) && short.len() >= 3 && 2 * short.len() >= long.len())
         })
         .min_by_key(|(d, c)| (*d, c.len()))
         .map(|(_, c)| c)

@@ -297,6 +297,18 @@ impl<'a> Checker<'a> {
             cx.declare(&ident.name, Ty::Error, true);
             return;
         }
+        let is_none =
+            matches!(init, RExpr::Variable(v, ..) if v.1 == "None") && cx.lookup("None").is_none();
+        if is_none || matches!(init, RExpr::Unit(_)) {
+            // Python's `x = None` before an `if` that assigns `x`: the
+            // local's type is known only at that assignment.
+            let span = self.span(init.start_position());
+            let len = if is_none { 4 } else { 2 };
+            let id = cx.declare(&ident.name, Ty::Error, !constant);
+            cx.unset
+                .insert(id, (Span::new(span.start, span.start + len), is_none));
+            return;
+        }
         let value = self.expr(cx, init);
         let ty = match value.ty {
             Ty::Unit => {
@@ -370,6 +382,10 @@ impl<'a> Checker<'a> {
             return;
         }
         let rhs = self.expr(cx, &be.rhs);
+        if let Some((init, was_none)) = cx.unset.remove(&place.local()) {
+            self.first_assignment(cx, place.local(), init, was_none, &rhs);
+            return;
+        }
         let bin = op
             .get_op_assignment_info()
             .and_then(|(.., op_syntax)| BinOp::from_symbol(op_syntax));
@@ -425,6 +441,50 @@ impl<'a> Checker<'a> {
             return;
         }
         out.push(Stmt::Assign(place, bin, value));
+    }
+
+    /// The first assignment of a local declared with no value: it takes
+    /// the assigned type, and the declaration gets that type's zero as its
+    /// fix (the program is rejected until the fix is applied).
+    fn first_assignment(
+        &mut self,
+        cx: &mut FnCx,
+        id: crate::lang::ir::LocalId,
+        init: Span,
+        was_none: bool,
+        rhs: &TExpr,
+    ) {
+        let name = cx.locals[id.0 as usize].name.clone();
+        let written = if was_none { "None" } else { "()" };
+        let mut d = Diagnostic::error(
+            if was_none {
+                Code::PythonNone
+            } else {
+                Code::TypeMismatch
+            },
+            init,
+            format!("`{name}` starts as `{written}`, which a local cannot hold"),
+        )
+        .with_label("no value")
+        .with_secondary(rhs.span, format!("first assigned a `{}` here", rhs.ty));
+        match zero_of(rhs.ty) {
+            Some(zero) => {
+                cx.locals[id.0 as usize].ty = rhs.ty;
+                d = d.with_fix(
+                    format!("start `{name}` at `{zero}`, the zero of its type"),
+                    init,
+                    zero,
+                );
+            }
+            None if rhs.ty == Ty::Error => {}
+            None => {
+                d = d.with_help(format!(
+                    "a local holds a number, a bool or a vector, not a `{}`",
+                    rhs.ty
+                ))
+            }
+        }
+        self.error(d);
     }
 
     fn for_stmt(
@@ -689,4 +749,16 @@ fn coerce_nested(e: &mut TExpr) {
         Expr::Block(b) => coerce_return_stmts(b),
         _ => {}
     }
+}
+
+/// The value a local of type `ty` starts at when a program wrote `None`
+/// for it.
+fn zero_of(ty: Ty) -> Option<String> {
+    Some(match ty {
+        Ty::Float => "0.0".into(),
+        Ty::Int => "0".into(),
+        Ty::Bool => "false".into(),
+        Ty::Vec(n) => format!("zeros({n})"),
+        Ty::Name(_) | Ty::Unit | Ty::Error => return None,
+    })
 }
