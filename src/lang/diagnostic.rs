@@ -88,8 +88,13 @@ codes! {
     PythonLogicOperator = "E0118", "Python logic operator";
     /// `'text'` instead of `"text"`.
     PythonQuote = "E0119", "single-quoted string";
-    /// `def f():` instead of `fn f() { }`.
-    PythonDef = "E0120", "Python function definition";
+    /// `def f():` instead of `fn f() { }`, or blocks marked by `:` and
+    /// indentation.
+    PythonDef = "E0120", "Python function definition or indented block";
+    /// `v[0:3]`: a slice.
+    PythonSlice = "E0121", "Python slice";
+    /// A Python construct with no mechanical lingo translation.
+    PythonConstruct = "E0122", "Python construct needing a person";
     /// A variable or input that does not exist.
     UnknownVariable = "E0200", "unknown variable";
     /// A function that neither lingo nor the schema declares.

@@ -154,7 +154,7 @@ pub fn fix_all_mapped(text: &str, schema: &Schema, rounds: usize) -> Fixed {
             break;
         }
         let next_result = super::check_source(&next, schema);
-        if badness(&next, &next_result) > badness(&fixed.text, &result) {
+        if badness(&next, &next_result).is_worse_than(badness(&fixed.text, &result)) {
             break;
         }
         fixed.applied += n;
@@ -165,11 +165,45 @@ pub fn fix_all_mapped(text: &str, schema: &Schema, rounds: usize) -> Fixed {
     fixed
 }
 
-/// How far a program is from checking: a program that does not parse is
-/// worse than any that does (a syntax error hides every other error);
-/// then the number of errors.
-pub fn badness(text: &str, result: &super::CheckResult) -> (bool, usize) {
-    let errors = result.diagnostics.iter().filter(|d| d.is_error()).count();
-    let unparsed = errors > 0 && super::parser_engine().compile(text).is_err();
-    (unparsed, errors)
+/// How far a program is from checking.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Badness {
+    /// It does not parse: a syntax error hides every other error.
+    pub unparsed: bool,
+    /// Errors.
+    pub errors: usize,
+    /// Errors no machine fix addresses.
+    pub unfixable: usize,
+}
+
+impl Badness {
+    /// Whether a program this bad is worse than one `before` bad: it no
+    /// longer parses, or it has more errors *and* more that need a person.
+    /// Counting either alone misjudges progress: translating a Python
+    /// block reveals a dozen habits (`np.`, `and`, `True`) the next round
+    /// fixes, and fixing `np.clip` may reveal the wrong output type it
+    /// hid, in place of itself.
+    pub fn is_worse_than(self, before: Badness) -> bool {
+        (self.unparsed && !before.unparsed)
+            || (self.errors > before.errors && self.unfixable > before.unfixable)
+    }
+}
+
+/// How far `text`, checked as `result`, is from checking.
+pub fn badness(text: &str, result: &super::CheckResult) -> Badness {
+    let errors: Vec<&Diagnostic> = result.diagnostics.iter().filter(|d| d.is_error()).collect();
+    let unparsed = !errors.is_empty() && super::parser_engine().compile(text).is_err();
+    let unfixable = errors
+        .iter()
+        .filter(|d| {
+            !d.fixes
+                .first()
+                .is_some_and(|f| f.applicability == Applicability::MachineApplicable)
+        })
+        .count();
+    Badness {
+        unparsed,
+        errors: errors.len(),
+        unfixable,
+    }
 }

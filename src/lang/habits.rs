@@ -29,6 +29,11 @@ fn lint(text: &str) -> Vec<Diagnostic> {
 
 /// [`lint`] on `text` already split into tokens.
 pub(crate) fn lint_tokens(text: &str, all: &[Token]) -> Vec<Diagnostic> {
+    // A program written with Python's indented blocks is translated as a
+    // whole first; the habits below are found on the translation.
+    if let Some(translation) = super::python_blocks::translate(text, all) {
+        return translation;
+    }
     let code: Vec<Token> = all
         .iter()
         .copied()
@@ -224,6 +229,7 @@ pub(crate) fn lint_tokens(text: &str, all: &[Token]) -> Vec<Diagnostic> {
         }
         i += 1;
     }
+    out.extend(super::python_exprs::lint(text, &code));
     let imports: Vec<Span> = out
         .iter()
         .filter(|d| matches!(d.code, Code::PythonImport | Code::Import))

@@ -26,6 +26,8 @@ pub mod grammar;
 mod habits;
 pub mod ir;
 mod lexer;
+mod python_blocks;
+mod python_exprs;
 pub mod schema;
 pub mod source;
 pub mod types;

@@ -945,7 +945,7 @@ pub fn run_one(input: &str, schema: &Schema, seed: u64, stats: &mut Stats) {
             if n > 0 {
                 let after = lingo::lang::check_source(&fixed, schema);
                 if lingo::lang::fix::badness(&fixed, &after)
-                    > lingo::lang::fix::badness(&program, &before)
+                    .is_worse_than(lingo::lang::fix::badness(&program, &before))
                 {
                     notes.push("a fix made the program check worse".into());
                 }

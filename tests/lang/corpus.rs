@@ -63,7 +63,7 @@ fn python_habit_cases_are_fixed() {
     for path in corpus("invalid") {
         let name = path.file_stem().unwrap().to_str().unwrap().to_string();
         let code = Code::from_code(name.split('-').next().unwrap()).unwrap();
-        if !(Code::PythonImport..=Code::PythonQuote).contains(&code) {
+        if !(Code::PythonImport..=Code::PythonSlice).contains(&code) {
             continue;
         }
         let answer = std::fs::read_to_string(&path).unwrap();

@@ -167,3 +167,65 @@ fn what_a_fix_leaves_maps_back_to_the_text_as_written() {
     let original = fixed.map.span_to_original(d.span);
     assert_eq!(&text[original.range()], "undefined_gain");
 }
+
+#[test]
+fn python_blocks_are_translated_and_what_has_no_form_is_named_at_its_line() {
+    let s = schema("panda-reach").unwrap();
+    let text = "def controller(gripper_position, target_position):\n    \
+                d = target_position - gripper_position\n    \
+                x, y = d[0], d[1]\n    \
+                scaled = [10.0 * v for v in d]\n    \
+                tail = d[1:]\n    \
+                for i, v in enumerate(d):\n        pass\n    \
+                return d\n";
+    let fixed = fix::fix_all_mapped(text, &s, 16);
+    assert!(
+        fixed
+            .text
+            .starts_with("fn controller(gripper_position, target_position) {"),
+        "{}",
+        fixed.text
+    );
+    let result = check_source(&fixed.text, &s);
+    let at: Vec<(Code, usize)> = result
+        .diagnostics
+        .iter()
+        .map(|d| {
+            let start = fixed.map.to_original(d.span.start);
+            (d.code, text[..start].matches('\n').count() + 1)
+        })
+        .collect();
+    assert_eq!(
+        at,
+        [
+            (Code::PythonConstruct, 3),
+            (Code::PythonConstruct, 4),
+            (Code::PythonSlice, 5),
+            (Code::PythonConstruct, 6)
+        ]
+    );
+}
+
+#[test]
+fn a_python_conditional_as_a_whole_right_hand_side_becomes_an_if_expression() {
+    let s = schema("panda-reach").unwrap();
+    let text = "fn controller(gripper_position, target_position) {\n    \
+                let near = norm(target_position - gripper_position) < 0.05;\n    \
+                let gain = 2.0 if near else 10.0;\n    \
+                clip(gain * (target_position - gripper_position), -1.0, 1.0)\n}\n";
+    let (fixed, n) = fix::fix_all(text, &s, 8);
+    assert_eq!(n, 1);
+    assert!(
+        fixed.contains("let gain = if near { 2.0 } else { 10.0 };"),
+        "{fixed}"
+    );
+    assert!(check_source(&fixed, &s).is_ok(), "{fixed}");
+    // Inside a call's arguments it is named, not rewritten.
+    let inside = "fn controller(gripper_position, target_position) {\n    \
+                  clip((2.0 if true else 1.0) * target_position, -1.0, 1.0)\n}\n";
+    let result = check_source(inside, &s);
+    assert!(result
+        .diagnostics
+        .iter()
+        .any(|d| d.code == Code::PythonConstruct));
+}
