@@ -93,8 +93,10 @@ fn main() {
         let planner = rollout_steps as f64 / elapsed.as_secs_f64();
 
         // The whole receding-horizon loop.
-        let (_, stats) =
-            run_programs(robot, &plans, Some(seconds), &settings, 0, |_| {}).expect("runs");
+        let (_, stats) = run_programs(robot, &plans, Some(seconds), &settings, 0, |_| {
+            std::ops::ControlFlow::Continue(())
+        })
+        .expect("runs");
         let wall = stats.wall.as_secs_f64();
         println!(
             "{:12} {:>14.0} {:>13.1}% {:>16.0} {:>12.1} {:>10.2} {:>7.2}x",

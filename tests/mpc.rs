@@ -125,10 +125,12 @@ fn the_same_seed_gives_the_same_trajectory() {
         let s = quick(Robot::Quadruped)
             .with_toml(&format!("threads = {threads}"))
             .unwrap();
-        run_programs(robot, &p, None, &s, 7, |_| {})
-            .unwrap()
-            .0
-            .to_csv()
+        run_programs(robot, &p, None, &s, 7, |_| {
+            std::ops::ControlFlow::Continue(())
+        })
+        .unwrap()
+        .0
+        .to_csv()
     };
     let one = run(1);
     assert_eq!(one, run(1));
@@ -138,8 +140,10 @@ fn the_same_seed_gives_the_same_trajectory() {
 fn solves(robot: Robot, task: &str, source: &str) {
     let t = tasks::task(task).unwrap();
     let r = robot.simulation();
-    let (traj, stats) =
-        run_programs(r, &plans(robot, source), None, &quick(robot), 1, |_| {}).unwrap();
+    let (traj, stats) = run_programs(r, &plans(robot, source), None, &quick(robot), 1, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
     let v = t.check(&traj).unwrap();
     eprintln!(
         "{task}: {} ({:.1} s simulated, real-time factor {:.2})",
@@ -202,7 +206,10 @@ fn frames_of_a_run_come_from_the_robot_camera() {
     use lingo::mpc::video::{self, VideoSettings};
     let p = plans(Robot::Quadruped, "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 1.0); execute_plan(0.2);");
     let robot = Robot::Quadruped.simulation();
-    let (traj, _) = run_programs(robot, &p, None, &quick(Robot::Quadruped), 0, |_| {}).unwrap();
+    let (traj, _) = run_programs(robot, &p, None, &quick(Robot::Quadruped), 0, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
     let picks = video::evenly_spaced(&traj, 3);
     let last = traj.rows.len() - 1;
     assert!(
@@ -235,7 +242,8 @@ fn frames_of_a_run_come_from_the_robot_camera() {
     let sheet = dir.join("sheet.png");
     video::write_contact_sheet(&frames, 2, &sheet).unwrap();
     let written = image::open(&sheet).unwrap();
-    assert_eq!((written.width(), written.height()), (320, 240));
+    // Two frames side by side, each with a 24-pixel strip for its time.
+    assert_eq!((written.width(), written.height()), (320, 120 + 24));
     std::fs::remove_dir_all(&dir).ok();
 
     let too_big = VideoSettings {

@@ -14,12 +14,47 @@ use lingo::envs::Robot;
     about,
     long_about = None,
     propagate_version = true,
-    after_help = "Examples:\n  lingo demo\n  lingo check answer.md --schema panda-pick-and-place\n  lingo explain E0204\n  lingo check answer.md --schema quadruped-reward --format json\n  lingo fix answer.md --schema manipulator-reward --write\n  lingo schema --list\n  lingo schema panda-push --format toml > my_robot.toml\n  lingo grammar --schema quadruped-reward --format gbnf\n  lingo generate controller --env PandaPickAndPlace\n  lingo generate reward --robot quadruped --instruction \"Sit down\"\n  lingo chat --robot manipulator\n\nExit status:\n  0    success\n  1    a program is rejected, or a task's success check fails\n  2    usage: bad arguments, unknown names, unreadable input\n  3    the work failed: the simulation or the learner diverged, the model's server failed, a result could not be written\n  130  interrupted (Ctrl-C); run the same command again to resume"
+    after_help = "Examples:\n  lingo demo\n  lingo check answer.md --schema panda-pick-and-place\n  lingo explain E0204\n  lingo check answer.md --schema quadruped-reward --format json\n  lingo fix answer.md --schema manipulator-reward --write\n  lingo schema --list\n  lingo schema panda-push --format toml > my_robot.toml\n  lingo grammar --schema quadruped-reward --format gbnf\n  lingo generate controller --env PandaPickAndPlace\n  lingo generate reward --robot quadruped --instruction \"Sit down\"\n  lingo chat --robot manipulator\n\nExit status:\n  0    success\n  1    a program is rejected, or the task failed: a success check, an episode ended by a controller error, a chat turn without a valid program\n  2    usage: bad arguments, unknown names, unreadable input\n  3    the work failed: the simulation or the learner diverged, the model's server failed, a result could not be written\n  130  interrupted (Ctrl-C); run the same command again to resume"
 )]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    #[command(flatten)]
+    pub global: Global,
+}
+
+impl Cli {
+    /// Record which flags of `lingo train` were typed (not defaulted), for
+    /// `--resume` to report.
+    pub fn with_sources(mut self, matches: &clap::ArgMatches) -> Self {
+        if let (Command::Train(t), Some(("train", m))) = (&mut self.command, matches.subcommand()) {
+            t.given = m
+                .ids()
+                // Argument groups (a flattened struct's name) are not flags.
+                .filter(|id| !id.as_str().starts_with(|c: char| c.is_uppercase()))
+                .filter(|id| {
+                    m.value_source(id.as_str()) == Some(clap::parser::ValueSource::CommandLine)
+                })
+                .map(|id| id.as_str().replace('_', "-"))
+                .collect();
+        }
+        self
+    }
+}
+
+/// Options every subcommand takes, before or after its name.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Global {
+    /// Print only results and errors: no notes, no progress bars.
+    #[arg(long, short, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Print more detail on stderr.
+    #[arg(long, short, global = true)]
+    pub verbose: bool,
+    /// Colour diagnostics (auto: on a terminal, unless NO_COLOR is set).
+    #[arg(long, value_enum, global = true, default_value_t = Color::Auto)]
+    pub color: Color,
 }
 
 /// The subcommands.
@@ -27,28 +62,31 @@ pub struct Cli {
 pub enum Command {
     /// Check a program or a raw LLM answer against a schema.
     ///
-    /// Exit status: 0 when the program is valid (warnings allowed), 1 when
-    /// it has errors, 2 for usage errors (bad flags, unreadable file,
-    /// unknown schema).
+    /// Exit status 0 when the program is valid (warnings allowed), 1 when
+    /// it has errors (the table in `lingo --help`). Given a directory, it
+    /// checks every file in it, in name order, and exits 1 if any fails.
     Check {
-        /// The program, or an LLM answer in Markdown with fenced blocks.
+        /// The program, or an LLM answer in Markdown with fenced blocks
+        /// (`-` reads standard input), or a directory of them.
         file: PathBuf,
         /// A bundled schema name (see `lingo schema --list`) or a schema TOML file.
         #[arg(long, short)]
         schema: String,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Human)]
-        format: Format,
+        /// Output format. `snapshot` prints, for each answer, the stable
+        /// text of `lingo::runtime::snapshot` (extraction, program,
+        /// diagnostics, IR) that snapshot tests record.
+        #[arg(long, value_enum, default_value_t = CheckFormat::Human)]
+        format: CheckFormat,
         /// Also print the typed IR of a valid program.
         #[arg(long)]
         ir: bool,
-        /// Colour diagnostics.
-        #[arg(long, value_enum, default_value_t = Color::Auto)]
-        color: Color,
     },
     /// Apply every machine-applicable fix and print the fixed program.
+    ///
+    /// What is left for a person is reported on stderr at the lines of the
+    /// file as given; exit status 1 then.
     Fix {
-        /// The program or LLM answer.
+        /// The program or LLM answer (`-` reads standard input).
         file: PathBuf,
         /// A bundled schema name or a schema TOML file.
         #[arg(long, short)]
@@ -77,9 +115,11 @@ pub enum Command {
     /// Run a controller (a lingo program or a raw LLM answer) on a Panda task.
     ///
     /// Prints the success rate, mean episode length and mean return. A
-    /// controller error is reported with its step and the run goes on.
+    /// controller error is reported with its step and the run goes on; the
+    /// exit status is then 1. `--trace` writes one CSV row per step with a
+    /// header naming every column.
     Run {
-        /// The controller program or answer.
+        /// The controller program or answer (`-` reads standard input).
         controller: PathBuf,
         /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack.
         #[arg(long)]
@@ -100,30 +140,45 @@ pub enum Command {
         /// and side views) into this PNG file.
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
+        /// Output format of the result.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
     },
     /// Train a policy on a Panda task with TD3 or RLingua.
     ///
     /// Writes into `--out`: `checkpoint.ckpt` (every `--checkpoint-every`
     /// steps, at the end and on Ctrl-C, atomically), `metrics.csv` (one row
-    /// per evaluation), `curve.png`, `config.toml` and, for RLingua, a copy
-    /// of the controller. `--resume` continues the run in `--out` exactly.
+    /// per evaluation), `curve.png`, `run.toml` (the env, algorithm and the
+    /// whole training configuration) and, for RLingua, `controller.rhai`, a
+    /// copy of the controller. `--resume` continues the run in `--out`
+    /// exactly, with its own settings: only `--steps` (to extend it),
+    /// `--controller` and `--threads` apply, and it says which given flags
+    /// it ignores.
     ///
-    /// Exit status: 0 when done, 130 when interrupted (the checkpoint is
-    /// saved), 2 for usage and configuration errors (a controller that does
-    /// not check, an existing run without --resume, ...).
+    /// Exit status 0 when done, 1 when the controller does not check, 130
+    /// when interrupted (the checkpoint is saved), 2 for usage and
+    /// configuration errors (an existing run without --resume, ...).
     Train(TrainArgs),
     /// Evaluate a saved actor on its task (deterministic, fixed seeds).
     Eval {
-        /// A checkpoint written by `lingo train`.
+        /// A checkpoint written by `lingo train`, or the run directory
+        /// holding it.
         #[arg(long)]
         checkpoint: PathBuf,
         /// Episodes.
         #[arg(long, default_value_t = 50)]
         episodes: usize,
+        /// Seed of the first episode (episode k uses seed + k); default:
+        /// the evaluation seeds training reports on.
+        #[arg(long)]
+        seed: Option<u64>,
         /// The controller a residual policy (`lingo train --residual
         /// true`) corrects; needed for those, ignored otherwise.
         #[arg(long)]
         controller: Option<PathBuf>,
+        /// Output format of the result.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
     },
     /// Experiments that compare algorithms over seeds.
     #[command(subcommand)]
@@ -131,14 +186,19 @@ pub enum Command {
     /// Run reward programs on a MuJoCo robot with model-predictive control.
     ///
     /// The programs' plans run one after another on the same simulation.
-    /// Prints the key metrics and, with `--task`, the task's success check;
-    /// writes the trajectory (CSV) and plots (PNG) into `--out`.
+    /// Prints the key metrics and, with `--task`, the task's success check
+    /// (its threshold beside the measured value; exit status 1 when it
+    /// fails); writes the trajectory (CSV) and plots (PNG) into `--out`.
+    /// `--task` alone runs the task's bundled program on its robot. Ctrl-C
+    /// stops the run and still writes what was simulated (exit status 130).
     Mpc {
-        /// The robot.
-        #[arg(long, value_enum, required_unless_present = "list_tasks")]
+        /// The robot (implied by --task).
+        #[arg(long, value_enum)]
         robot: Option<RobotArg>,
-        /// Reward programs (or raw LLM answers), applied in order.
-        #[arg(long, num_args = 1.., required_unless_present = "list_tasks")]
+        /// Reward programs (or raw LLM answers), applied in order; `-` reads
+        /// standard input. With --task and no --reward, the task's bundled
+        /// program.
+        #[arg(long, num_args = 1..)]
         reward: Vec<PathBuf>,
         /// Simulated seconds, more than 0 and at most 3600 (default: the
         /// plans' total duration).
@@ -170,6 +230,9 @@ pub enum Command {
         /// List the tasks and exit.
         #[arg(long)]
         list_tasks: bool,
+        /// Output format of the result.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
     },
     /// Explain a diagnostic code, with a wrong and a right example (as
     /// `rustc --explain` does).
@@ -197,8 +260,9 @@ pub enum Command {
     ///
     /// With no endpoint configured, answers are replayed from the bundled
     /// transcripts. Writes the program and a transcript beside it.
-    /// Exit status: 0 for a valid program, 1 when it still has errors after
-    /// the repair rounds, 2 for usage, configuration and connection errors.
+    /// Exit status 0 for a valid program, 1 when it still has errors after
+    /// the repair rounds, 2 for usage and configuration errors, 3 when the
+    /// model's server fails.
     #[command(subcommand)]
     Generate(Generate),
     /// An interactive L2R session: one instruction per line on stdin; each
@@ -271,9 +335,10 @@ pub enum Generate {
 /// `lingo train`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct TrainArgs {
-    /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack.
-    #[arg(long)]
-    pub env: String,
+    /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack
+    /// (with --resume, the run's own).
+    #[arg(long, required_unless_present = "resume")]
+    pub env: Option<String>,
     /// td3, rlingua (the paper) or rlingua-plus (this project's changes).
     #[arg(long, value_enum, default_value_t = AlgoArg::Td3)]
     pub algo: AlgoArg,
@@ -296,8 +361,17 @@ pub struct TrainArgs {
     /// Dense reward (−distance) instead of sparse.
     #[arg(long)]
     pub dense: bool,
+    /// A TOML file of training settings (any subset of `config.toml`'s
+    /// fields, e.g. `[td3]\nbatch_size = 512`), applied after the flags.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
     #[command(flatten)]
     pub knobs: TrainKnobs,
+    /// The long names of the flags given on the command line (filled in
+    /// after parsing), so `--resume` can say which it applies and which
+    /// the run's own settings override.
+    #[arg(skip)]
+    pub given: Vec<String>,
 }
 
 /// Settings shared by `lingo train` and `lingo experiment`.
@@ -404,6 +478,15 @@ pub struct TrainKnobs {
     /// Discount (default: 0.99 for td3, 0.975 for rlingua).
     #[arg(long)]
     pub gamma: Option<f32>,
+    /// Adam's learning rate for actor and critics (default 0.001).
+    #[arg(long, value_name = "RATE")]
+    pub learning_rate: Option<f32>,
+    /// Transitions per gradient update (default 256).
+    #[arg(long, value_name = "N")]
+    pub batch_size: Option<usize>,
+    /// Replay buffer capacity in transitions (default 1000000).
+    #[arg(long, value_name = "N")]
+    pub buffer_size: Option<usize>,
     /// Normalise network inputs with running statistics.
     #[arg(long)]
     pub normalize_obs: bool,
@@ -554,7 +637,18 @@ impl RobotArg {
     }
 }
 
-/// Diagnostic output formats.
+/// `lingo check`'s output formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CheckFormat {
+    /// rustc-like text.
+    Human,
+    /// JSON, for tools and LLM repair loops.
+    Json,
+    /// The stable text snapshot tests record.
+    Snapshot,
+}
+
+/// Result output formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     /// rustc-like text.
@@ -573,9 +667,10 @@ pub enum SchemaFormat {
 }
 
 /// When to colour output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
 pub enum Color {
-    /// When standard output is a terminal.
+    /// On a terminal, unless `NO_COLOR` is set.
+    #[default]
     Auto,
     /// Always.
     Always,

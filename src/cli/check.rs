@@ -1,13 +1,13 @@
 //! `lingo check` and `lingo fix`.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use serde_json::json;
 
-use super::args::{Color, Format};
+use super::args::CheckFormat;
 use lingo::lang::diagnostic::{self, Diagnostic};
 use lingo::lang::schema::Schema;
 use lingo::lang::{check_source, fix, CheckResult};
@@ -40,77 +40,123 @@ fn check_file(path: &Path, schema: &Schema) -> Result<Checked> {
     })
 }
 
-pub fn check(
+pub fn check(path: &Path, schema: &Schema, format: CheckFormat, ir: bool) -> Result<ExitCode> {
+    if !path.is_dir() {
+        let ok = check_one(path, schema, format, ir)?;
+        if format == CheckFormat::Json {
+            writeln!(
+                std::io::stdout().lock(),
+                "{}",
+                serde_json::to_string_pretty(&ok.1)?
+            )?;
+        }
+        return Ok(exit(ok.0));
+    }
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(path)
+        .with_context(|| format!("reading {}", path.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        anyhow::bail!("{} holds no files to check", path.display());
+    }
+    let mut all_ok = true;
+    let mut values = Vec::new();
+    for (k, file) in files.iter().enumerate() {
+        if k > 0 && format != CheckFormat::Json {
+            println!();
+        }
+        let (ok, value) = check_one(file, schema, format, ir)?;
+        all_ok &= ok;
+        values.push(value);
+    }
+    if format == CheckFormat::Json {
+        writeln!(
+            std::io::stdout().lock(),
+            "{}",
+            serde_json::to_string_pretty(&values)?
+        )?;
+    }
+    Ok(exit(all_ok))
+}
+
+fn exit(ok: bool) -> ExitCode {
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(super::REJECTED)
+    }
+}
+
+/// Check one file and print its result (JSON is returned, for the caller
+/// to print alone or in an array); whether it is valid.
+fn check_one(
     path: &Path,
     schema: &Schema,
-    format: Format,
+    format: CheckFormat,
     ir: bool,
-    color: Color,
-) -> Result<ExitCode> {
+) -> Result<(bool, serde_json::Value)> {
+    let name = super::source_name(path);
+    if format == CheckFormat::Snapshot {
+        let text = super::read_text(path)?;
+        print!("{}", lingo::runtime::snapshot(&name, &text, schema));
+        let ok = lingo::runtime::check_answer(&text, schema).result.is_ok();
+        return Ok((ok, serde_json::Value::Null));
+    }
     let c = check_file(path, schema)?;
     let errors = c.result.diagnostics.iter().filter(|d| d.is_error()).count();
     let warnings = c.result.diagnostics.len() - errors;
-    let name = path.display().to_string();
     let mut out = std::io::stdout().lock();
-    match format {
-        Format::Json => {
-            let value = json!({
-                "file": name,
-                "schema": schema.name,
-                "ok": c.result.is_ok(),
-                "extracted": { "offset": c.offset, "note": c.note },
-                "op_bound": c.result.program.as_ref().map(|p| p.op_bound),
-                "diagnostics": diagnostic::to_json(&c.text, &c.result.diagnostics),
-            });
-            writeln!(out, "{}", serde_json::to_string_pretty(&value)?)?;
+    let value = json!({
+        "file": name,
+        "schema": schema.name,
+        "ok": c.result.is_ok(),
+        "extracted": { "offset": c.offset, "note": c.note },
+        "op_bound": c.result.program.as_ref().map(|p| p.op_bound),
+        "diagnostics": diagnostic::to_json(&c.text, &c.result.diagnostics),
+    });
+    if format == CheckFormat::Human {
+        // The diagnostics go to stderr, as every subcommand's do; the
+        // verdict (and the IR) is the result, on stdout.
+        let mut err = std::io::stderr().lock();
+        if let Some(note) = &c.note {
+            super::output::note!("note: {note}");
         }
-        Format::Human => {
-            let colored = match color {
-                Color::Always => true,
-                Color::Never => false,
-                Color::Auto => std::io::stdout().is_terminal(),
-            };
-            if let Some(note) = &c.note {
-                writeln!(out, "note: {note}")?;
-            }
-            diagnostic::render_human(&mut out, &name, &c.text, &c.result.diagnostics, colored)?;
-            match &c.result.program {
-                Some(p) => {
-                    let kind = if schema.is_controller() {
-                        "controller"
-                    } else {
-                        "reward program"
-                    };
-                    writeln!(
-                        out,
-                        "ok: {name} is a valid {kind} for {} (operation bound {} per call{})",
-                        schema.name,
-                        p.op_bound,
-                        plural_warnings(warnings)
-                    )?;
-                    if ir {
-                        write!(out, "{p}")?;
-                    }
+        let colored = super::output::colored(false);
+        diagnostic::render_human(&mut err, &name, &c.text, &c.result.diagnostics, colored)?;
+        match &c.result.program {
+            Some(p) => {
+                let kind = if schema.is_controller() {
+                    "controller"
+                } else {
+                    "reward program"
+                };
+                writeln!(
+                    out,
+                    "ok: {name} is a valid {kind} for {} (operation bound {} per call{})",
+                    schema.name,
+                    p.op_bound,
+                    plural_warnings(warnings)
+                )?;
+                if ir {
+                    write!(out, "{p}")?;
                 }
-                None => {
-                    writeln!(
-                        out,
-                        "error: {name} has {errors} error{}{}",
-                        if errors == 1 { "" } else { "s" },
-                        plural_warnings(warnings)
-                    )?;
-                    if let Some(footer) = super::explain::footer(&c.result.diagnostics) {
-                        writeln!(out, "{footer}")?;
-                    }
+            }
+            None => {
+                writeln!(
+                    out,
+                    "error: {name} has {errors} error{}{}",
+                    if errors == 1 { "" } else { "s" },
+                    plural_warnings(warnings)
+                )?;
+                if let Some(footer) = super::explain::footer(&c.result.diagnostics) {
+                    writeln!(err, "{footer}")?;
                 }
             }
         }
     }
-    Ok(if c.result.is_ok() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok((c.result.is_ok(), value))
 }
 
 fn excerpt(text: &str) -> String {
@@ -131,15 +177,20 @@ fn plural_warnings(n: usize) -> String {
 }
 
 pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
+    if write && super::is_stdin(path) {
+        anyhow::bail!(
+            "--write needs a file to write back to; without it the fixed program goes to stdout"
+        );
+    }
     let c = check_file(path, schema)?;
     if c.program.is_empty() {
         let mut err = std::io::stderr().lock();
         diagnostic::render_human(
             &mut err,
-            &path.display().to_string(),
+            &super::source_name(path),
             &c.text,
             &c.result.diagnostics,
-            false,
+            super::output::colored(false),
         )?;
         return Ok(ExitCode::from(1));
     }
@@ -153,7 +204,7 @@ pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
         let mut text = c.text.clone();
         text.replace_range(c.offset..c.offset + c.program.len(), &fixed);
         lingo_atomic_write(path, &text)?;
-        eprintln!(
+        super::output::note!(
             "fixed {applied} problem{} in {}",
             if applied == 1 { "" } else { "s" },
             path.display()
@@ -163,7 +214,7 @@ pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
         if !fixed.ends_with('\n') {
             println!();
         }
-        eprintln!(
+        super::output::note!(
             "applied {applied} fix{}",
             if applied == 1 { "" } else { "es" }
         );
@@ -186,10 +237,10 @@ pub fn fix(path: &Path, schema: &Schema, write: bool) -> Result<ExitCode> {
     );
     diagnostic::render_human(
         &mut std::io::stderr().lock(),
-        &path.display().to_string(),
+        &super::source_name(path),
         &c.text,
         &remaining,
-        false,
+        super::output::colored(false),
     )?;
     Ok(ExitCode::from(1))
 }

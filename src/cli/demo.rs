@@ -364,7 +364,7 @@ fn planned_motions() -> Result<usize> {
             Some(2.0),
             &PlannerSettings::for_task(task)?,
             0,
-            |_| {},
+            |_| std::ops::ControlFlow::Continue(()),
         )?;
         let v = task.check(&traj)?;
         println!(

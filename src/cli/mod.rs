@@ -8,7 +8,9 @@ mod demo;
 mod explain;
 mod generate;
 mod grammar;
+mod interrupt;
 mod mpc;
+pub mod output;
 mod plot;
 mod run;
 mod schema;
@@ -22,6 +24,8 @@ use anyhow::{bail, Context, Result};
 use args::{Cli, Command};
 use lingo::lang::schema::Schema;
 
+/// Exit status when a program is rejected or a task's check fails.
+pub const REJECTED: u8 = 1;
 /// Exit status for usage errors: bad arguments, unknown names, unreadable
 /// input.
 pub const USAGE: u8 = 2;
@@ -29,9 +33,19 @@ pub const USAGE: u8 = 2;
 /// diverged, the model's server failed, a result could not be written.
 pub const FAILED: u8 = 3;
 
-/// The exit status of an error: [`FAILED`] when a layer's work failed,
-/// [`USAGE`] otherwise (the command could not start as given).
+/// A program that does not check, or a run whose episodes or task failed:
+/// the error behind exit status [`REJECTED`], for every subcommand alike.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Rejected(pub String);
+
+/// The exit status of an error: [`REJECTED`] for a rejected program or a
+/// failed task, [`FAILED`] when a layer's work failed, [`USAGE`] otherwise
+/// (the command could not start as given).
 pub fn exit_status(e: &anyhow::Error) -> u8 {
+    if e.chain().any(|c| c.is::<Rejected>()) {
+        return REJECTED;
+    }
     use lingo::envs::mujoco::MujocoError;
     use lingo::llm::LlmError;
     use lingo::mpc::MpcError;
@@ -60,16 +74,40 @@ pub fn exit_status(e: &anyhow::Error) -> u8 {
     }
 }
 
+/// An error and its causes on one line, each said once: lingo's errors
+/// quote their cause in their own message (so a library user printing just
+/// the error sees it), and printing the chain as well would repeat it
+/// (`checkpoint run.ckpt: No such file: No such file`).
+///
+/// ```ignore
+/// let e = anyhow::anyhow!("inner").context("outer: inner");
+/// assert_eq!(render_error(&e), "outer: inner");
+/// ```
+pub fn render_error(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let m = cause.to_string();
+        if m.is_empty() || out.contains(&m) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&m);
+    }
+    out
+}
+
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode> {
+    output::init(&cli.global);
     match cli.command {
         Command::Check {
             file,
             schema,
             format,
             ir,
-            color,
-        } => check::check(&file, &load_schema(&schema)?, format, ir, color),
+        } => check::check(&file, &load_schema(&schema)?, format, ir),
         Command::Fix {
             file,
             schema,
@@ -85,21 +123,31 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             dense,
             trace,
             plot,
-        } => run::run(
-            &controller,
-            &env,
+            format,
+        } => run::run(&run::Args {
+            controller: &controller,
+            env: &env,
             episodes,
             seed,
             dense,
-            trace.as_deref(),
-            plot.as_deref(),
-        ),
+            trace: trace.as_deref(),
+            plot: plot.as_deref(),
+            format,
+        }),
         Command::Train(a) => train::train(&a),
         Command::Eval {
             checkpoint,
             episodes,
+            seed,
             controller,
-        } => train::eval(&checkpoint, episodes, controller.as_deref()),
+            format,
+        } => train::eval(&train::EvalArgs {
+            checkpoint: &checkpoint,
+            episodes,
+            controller: controller.as_deref(),
+            seed,
+            format,
+        }),
         Command::Experiment(args::Experiment::SampleEfficiency {
             env,
             controller,
@@ -129,15 +177,13 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             frames,
             fps,
             list_tasks,
+            format,
         } => {
             if list_tasks {
                 return mpc::list_tasks();
             }
-            let Some(args::RobotArg(robot)) = robot else {
-                anyhow::bail!("--robot is required unless --list-tasks is given");
-            };
             mpc::run(&mpc::Args {
-                robot,
+                robot: robot.map(|args::RobotArg(r)| r),
                 rewards: &reward,
                 seconds,
                 seed,
@@ -147,6 +193,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 video: video.as_deref(),
                 frames,
                 fps,
+                format,
             })
         }
         Command::Explain { code, list } => explain::print(code.as_deref(), list),
@@ -215,10 +262,39 @@ fn utf8(path: &Path, bytes: Vec<u8>) -> Result<String> {
 }
 
 /// Read a program or answer file, at most [`lingo::runtime::MAX_ANSWER_BYTES`];
-/// invalid UTF-8 is reported with its offset.
+/// `-` reads standard input. Invalid UTF-8 is reported with its offset.
 pub fn read_text(path: &Path) -> Result<String> {
     let limit = lingo::runtime::MAX_ANSWER_BYTES as u64;
+    if is_stdin(path) {
+        use std::io::Read;
+        let mut bytes = Vec::new();
+        std::io::stdin()
+            .lock()
+            .take(limit + 1)
+            .read_to_end(&mut bytes)
+            .context("reading standard input")?;
+        if bytes.len() as u64 > limit {
+            bail!(
+                "standard input is larger than {limit} bytes, the limit for a program or an answer"
+            );
+        }
+        return utf8(Path::new("<stdin>"), bytes);
+    }
     utf8(path, read_limited(path, limit, "a program or an answer")?)
+}
+
+/// Whether `path` is `-`, standard input.
+pub fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// How a program's source is named in messages: its path, or `<stdin>`.
+pub fn source_name(path: &Path) -> String {
+    if is_stdin(path) {
+        "<stdin>".into()
+    } else {
+        path.display().to_string()
+    }
 }
 
 /// Name the bundled schemas a program looks written for, on the check's
@@ -254,18 +330,22 @@ pub struct CheckedProgram {
 /// extracted program, or the diagnostics on stderr and an error.
 pub fn checked_program(path: &Path, schema: &Schema) -> Result<CheckedProgram> {
     let text = read_text(path)?;
-    let name = path.display().to_string();
-    let mut checked = lingo::runtime::check_answer(&text, schema);
+    checked_source(&source_name(path), &text, schema)
+}
+
+/// [`checked_program`] on text already read, named `name` in diagnostics.
+pub fn checked_source(name: &str, text: &str, schema: &Schema) -> Result<CheckedProgram> {
+    let mut checked = lingo::runtime::check_answer(text, schema);
     suggest_schemas(&checked.program, &mut checked.result.diagnostics);
     let Some(program) = checked.result.program.clone() else {
         lingo::lang::diagnostic::render_human(
             &mut std::io::stderr(),
-            &name,
-            &text,
+            name,
+            text,
             &checked.result.diagnostics,
-            false,
+            output::colored(false),
         )?;
-        bail!("{name} does not check against {}", schema.name);
+        return Err(Rejected(format!("{name} does not check against {}", schema.name)).into());
     };
     Ok(CheckedProgram { program })
 }

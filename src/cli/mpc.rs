@@ -6,17 +6,18 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
+use std::ops::ControlFlow;
 
 use lingo::envs::mujoco::{tasks, MujocoRobot, Trajectory};
 use lingo::envs::Robot;
 use lingo::mpc::{run_programs, PlannerSettings};
 use lingo::runtime::{Plan, RewardProgram};
 
-use super::plot::{draw_time_series, Panel};
+use super::args::Format;
+use super::plot::{draw_time_series, Panel, XAxis};
 
 pub struct Args<'a> {
-    pub robot: Robot,
+    pub robot: Option<Robot>,
     pub rewards: &'a [std::path::PathBuf],
     pub seconds: Option<f64>,
     pub seed: u64,
@@ -26,6 +27,24 @@ pub struct Args<'a> {
     pub video: Option<&'a Path>,
     pub frames: usize,
     pub fps: f64,
+    pub format: Format,
+}
+
+/// The task named on the command line, with a "did you mean" for a typo.
+fn find_task(name: &str) -> Result<&'static tasks::Task> {
+    if let Some(t) = tasks::task(name) {
+        return Ok(t);
+    }
+    let close = tasks::all()
+        .map(|t| (strsim::damerau_levenshtein(name, t.name), t.name))
+        .filter(|(d, n)| *d <= (n.len() / 3).max(2))
+        .min();
+    match close {
+        Some((_, n)) => bail!(
+            "unknown task `{name}`; did you mean `{n}`? (`lingo mpc --list-tasks` names them all)"
+        ),
+        None => bail!("unknown task `{name}`; `lingo mpc --list-tasks` names them"),
+    }
 }
 
 pub fn list_tasks() -> Result<ExitCode> {
@@ -46,38 +65,64 @@ pub fn list_tasks() -> Result<ExitCode> {
 }
 
 pub fn run(a: &Args) -> Result<ExitCode> {
-    let robot = a.robot.simulation();
-    let task = match a.task {
-        Some(name) => match tasks::task(name) {
-            Some(t) if t.robot == a.robot => Some(t),
-            Some(_) => bail!("task `{name}` is not a {} task", robot.name()),
-            None => bail!("unknown task `{name}`; `lingo mpc --list-tasks` names them"),
-        },
-        None => None,
+    let task = a.task.map(find_task).transpose()?;
+    let robot_kind = match (a.robot, task) {
+        (Some(r), Some(t)) if t.robot != r => {
+            bail!(
+                "task `{}` is a {} task, not a {} one",
+                t.name,
+                t.robot.name(),
+                r.name()
+            )
+        }
+        (Some(r), _) => r,
+        (None, Some(t)) => t.robot,
+        (None, None) => bail!("give --robot, or --task (which implies its robot)"),
     };
+    let robot = robot_kind.simulation();
     if let Some(path) = a.video {
         is_mp4(path, a.fps)?;
     }
     let schema = robot.schema();
-    let mut plans: Vec<Plan> = Vec::new();
+    // The programs: the files given, else the task's own.
+    let mut sources: Vec<(String, String)> = Vec::new();
     for path in a.rewards {
-        let name = path.display().to_string();
-        let checked = super::checked_program(path, &schema)?;
+        sources.push((super::source_name(path), super::read_text(path)?));
+    }
+    if sources.is_empty() {
+        let Some(t) = task else {
+            bail!("give --reward FILE, or --task NAME to run the task's bundled program");
+        };
+        super::output::note!(
+            "reward: the task's bundled program, examples/rewards/{}",
+            t.example
+        );
+        sources.push((
+            format!("examples/rewards/{}", t.example),
+            t.program.to_string(),
+        ));
+    }
+    let mut plans: Vec<Plan> = Vec::new();
+    for (name, text) in &sources {
+        let checked = super::checked_source(name, text, &schema)?;
         let spec = RewardProgram::from_program(checked.program, &schema)?.run()?;
         if spec.plans.is_empty() {
-            bail!("{name} never calls execute_plan, so there is nothing to run");
+            return Err(super::Rejected(format!(
+                "{name} never calls execute_plan, so there is nothing to run"
+            ))
+            .into());
         }
         plans.extend(spec.plans);
     }
     let mut settings = match task {
         Some(t) if !t.planner.is_empty() => {
-            println!(
+            super::output::note!(
                 "planner: the task's settings ({})",
                 t.planner.replace('\n', ", ")
             );
             PlannerSettings::for_task(t)?
         }
-        _ => PlannerSettings::for_robot(a.robot),
+        _ => PlannerSettings::for_robot(robot_kind),
     };
     if let Some(p) = a.planner {
         let text =
@@ -89,16 +134,25 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     let total = a
         .seconds
         .unwrap_or_else(|| plans.iter().map(|p| p.duration).sum());
-    let bar = ProgressBar::new((total * 1000.0).round() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {msg} [{elapsed_precise}]")
-            .expect("a valid template"),
-    );
+    // Tenths of a simulated second: the bar's ETA is wall time per
+    // simulated time, which is what a person waiting wants.
+    let bar = super::output::bar((total * 10.0).round() as u64, "× 0.1 s simulated");
+    super::interrupt::install();
     let (traj, stats) = run_programs(robot, &plans, a.seconds, &settings, a.seed, |t| {
-        bar.set_position((t * 1000.0) as u64);
-        bar.set_message(format!("{t:.2} / {total:.2} s simulated"));
+        bar.set_position((t * 10.0) as u64);
+        if super::interrupt::requested() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
     })?;
     bar.finish_and_clear();
+    if stats.stopped {
+        super::output::note!(
+            "interrupted at {:.2} s simulated; writing what was simulated so far",
+            stats.simulated
+        );
+    }
 
     std::fs::create_dir_all(a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let csv = a.out.join("trajectory.csv");
@@ -141,45 +195,105 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         title: "weighted reward terms".into(),
         series: term_series,
     });
-    draw_time_series(
-        &png,
-        &format!("lingo mpc: {}", robot.name()),
-        "time (s)",
-        &panels,
-    )?;
+    let title = match task {
+        Some(t) => format!("lingo mpc: {} on the {}", t.name, robot.name()),
+        None => format!(
+            "lingo mpc: {} on the {}",
+            sources
+                .iter()
+                .map(|(n, _)| short_name(n))
+                .collect::<Vec<_>>()
+                .join(", "),
+            robot.name()
+        ),
+    };
+    let x = XAxis {
+        desc: "time (s)",
+        integer: false,
+    };
+    draw_time_series(&png, &title, &x, &panels)?;
 
-    let last = traj.rows.last();
-    println!(
-        "{} s simulated in {:.1} s (real-time factor {:.2}), {} planning iterations ({:.1}/s), {:.0} rollout steps/s",
-        stats.simulated.round_to(2),
-        stats.wall.as_secs_f64(),
-        stats.real_time_factor(),
-        stats.iterations,
-        stats.iterations as f64 / stats.wall.as_secs_f64().max(1e-9),
-        stats.rollout_steps as f64 / stats.wall.as_secs_f64().max(1e-9),
-    );
-    if let Some(r) = last {
-        let shown: Vec<String> = traj
-            .metric_names
-            .iter()
-            .zip(&r.metrics)
-            .map(|(n, v)| format!("{n} {v:.3}"))
-            .collect();
-        println!("final: {}", shown.join(", "));
+    let verdict = match task {
+        // An interrupted run is not judged: it did not run its course.
+        Some(t) if !stats.stopped => Some((t, t.check(&traj)?)),
+        _ => None,
+    };
+    let wall = stats.wall.as_secs_f64().max(1e-9);
+    let final_metrics: Vec<(String, f64)> = traj
+        .rows
+        .last()
+        .map(|r| {
+            traj.metric_names
+                .iter()
+                .cloned()
+                .zip(r.metrics.iter().copied())
+                .collect()
+        })
+        .unwrap_or_default();
+    match a.format {
+        Format::Json => {
+            let value = serde_json::json!({
+                "robot": robot.name(),
+                "programs": sources.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+                "seed": a.seed,
+                "simulated_s": stats.simulated,
+                "wall_s": stats.wall.as_secs_f64(),
+                "real_time_factor": stats.real_time_factor(),
+                "iterations": stats.iterations,
+                "rollout_steps_per_s": stats.rollout_steps as f64 / wall,
+                "interrupted": stats.stopped,
+                "final": final_metrics.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect::<serde_json::Map<String, serde_json::Value>>(),
+                "trajectory": csv.display().to_string(),
+                "plot": png.display().to_string(),
+                "task": verdict.as_ref().map(|(t, v)| serde_json::json!({
+                    "name": t.name, "measured": v.measured, "success": v.success,
+                })),
+            });
+            println!("{}", serde_json::to_string_pretty(&value)?);
+        }
+        Format::Human => {
+            println!(
+                "{} s simulated in {:.1} s (real-time factor {:.2}), {} planning iterations ({:.1}/s), {:.0} rollout steps/s",
+                stats.simulated.round_to(2),
+                stats.wall.as_secs_f64(),
+                stats.real_time_factor(),
+                stats.iterations,
+                stats.iterations as f64 / wall,
+                stats.rollout_steps as f64 / wall,
+            );
+            if !final_metrics.is_empty() {
+                let shown: Vec<String> = final_metrics
+                    .iter()
+                    .map(|(n, v)| format!("{n} {v:.3}"))
+                    .collect();
+                println!("final: {}", shown.join(", "));
+            }
+            if let Some((t, v)) = &verdict {
+                println!("task {}: {}", t.name, v.measured);
+                println!("success: {}", if v.success { "yes" } else { "no" });
+            }
+        }
     }
-    println!("wrote {} and {}", csv.display(), png.display());
+    super::output::note!("wrote {} and {}", csv.display(), png.display());
     if let Some(path) = a.video {
         write_video(robot, &traj, path, a.frames, a.fps)?;
     }
-    if let Some(t) = task {
-        let v = t.check(&traj)?;
-        println!("task {}: {}", t.name, v.measured);
-        println!("success: {}", if v.success { "yes" } else { "no" });
+    if stats.stopped {
+        return Ok(ExitCode::from(super::interrupt::EXIT));
+    }
+    if let Some((t, v)) = verdict {
         if !v.success {
-            return Ok(ExitCode::from(1));
+            return Err(super::Rejected(format!("task {}: the check failed", t.name)).into());
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A program's file name without its directories, for a title.
+fn short_name(name: &str) -> String {
+    Path::new(name)
+        .file_name()
+        .map_or(name.to_string(), |f| f.to_string_lossy().into_owned())
 }
 
 /// Whether `--video` asks for an MP4 (or a contact sheet); checked before
@@ -220,7 +334,7 @@ fn write_video(
     } else {
         video::write_contact_sheet(&shot, 4, path)?;
     }
-    println!(
+    super::output::note!(
         "wrote {} ({} frames from t = {:.2} s to {:.2} s)",
         path.display(),
         shot.pixels.len(),

@@ -15,6 +15,8 @@ pub struct EpisodePaths {
     pub objects: Vec<Vec<[f64; 3]>>,
     pub goals: Vec<[f64; 3]>,
     pub success: bool,
+    /// Ended by an error (a controller or physics failure).
+    pub failed: bool,
 }
 
 /// Register a system sans-serif font for labels, if there is one. Without
@@ -37,7 +39,26 @@ fn font() -> bool {
     false
 }
 
+/// The range `[lo, hi]` of `values` padded by 8% (and at least 2 cm), so
+/// paths fill the panel instead of a fixed workspace box.
+fn fitted(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return (-0.3, 0.3);
+    }
+    let pad = ((hi - lo) * 0.08).max(0.02);
+    (lo - pad, hi + pad)
+}
+
 /// Draw `episodes` into a PNG: top view (x–y) left, side view (x–z) right.
+/// Each episode has its colour; the gripper's path is the thick line, each
+/// object's the thin one, the target a circle (filled when the episode
+/// succeeded), the start a square, the end a triangle, and an episode that
+/// ended in an error a cross at its last point. The legend names them.
 pub fn draw(path: &Path, title: &str, episodes: &[EpisodePaths]) -> Result<bool> {
     let labelled = font();
     let root = BitMapBackend::new(path, (1200, 560)).into_drawing_area();
@@ -48,13 +69,22 @@ pub fn draw(path: &Path, title: &str, episodes: &[EpisodePaths]) -> Result<bool>
     } else {
         root
     };
+    let all = || {
+        episodes.iter().flat_map(|ep| {
+            ep.gripper
+                .iter()
+                .chain(ep.objects.iter().flatten())
+                .chain(&ep.goals)
+        })
+    };
+    let xs = fitted(all().map(|p| p[0]));
     let panels = root.split_evenly((1, 2));
     for (k, panel) in panels.iter().enumerate() {
         // Axis 1 is y (top view) or z (side view).
         let axis = if k == 0 { 1 } else { 2 };
-        let (lo, hi) = if k == 0 { (-0.3, 0.3) } else { (-0.05, 0.35) };
+        let (lo, hi) = fitted(all().map(|p| p[axis]));
         let mut b = ChartBuilder::on(panel);
-        b.margin(15).x_label_area_size(35).y_label_area_size(45);
+        b.margin(15).x_label_area_size(35).y_label_area_size(50);
         if labelled {
             b.caption(
                 if k == 0 { "top view" } else { "side view" },
@@ -62,7 +92,7 @@ pub fn draw(path: &Path, title: &str, episodes: &[EpisodePaths]) -> Result<bool>
             );
         }
         let mut chart = b
-            .build_cartesian_2d(-0.3..0.6, lo..hi)
+            .build_cartesian_2d(xs.0..xs.1, lo..hi)
             .map_err(|e| anyhow!("{e}"))?;
         if labelled {
             chart
@@ -72,22 +102,48 @@ pub fn draw(path: &Path, title: &str, episodes: &[EpisodePaths]) -> Result<bool>
                 .draw()
                 .map_err(|e| anyhow!("{e}"))?;
         }
+        let at = |q: &[f64; 3]| (q[0], q[axis]);
+        let draw_err = |e: DrawingAreaErrorKind<_>| anyhow!("{e}");
         for (i, ep) in episodes.iter().enumerate() {
             let hue = Palette99::pick(i);
-            let line = |p: &Vec<[f64; 3]>| p.iter().map(|q| (q[0], q[axis])).collect::<Vec<_>>();
+            let line = |p: &Vec<[f64; 3]>| p.iter().map(at).collect::<Vec<_>>();
             chart
                 .draw_series(LineSeries::new(line(&ep.gripper), hue.stroke_width(2)))
-                .map_err(|e| anyhow!("{e}"))?;
+                .map_err(draw_err)?;
             for o in &ep.objects {
                 chart
                     .draw_series(LineSeries::new(line(o), hue.mix(0.5).stroke_width(1)))
-                    .map_err(|e| anyhow!("{e}"))?;
+                    .map_err(draw_err)?;
+            }
+            if let (Some(first), Some(last)) = (ep.gripper.first(), ep.gripper.last()) {
+                chart
+                    .draw_series(std::iter::once(
+                        EmptyElement::at(at(first))
+                            + Rectangle::new([(-4, -4), (4, 4)], hue.filled()),
+                    ))
+                    .map_err(draw_err)?;
+                chart
+                    .draw_series(std::iter::once(TriangleMarker::new(
+                        at(last),
+                        6,
+                        hue.filled(),
+                    )))
+                    .map_err(draw_err)?;
+                if ep.failed {
+                    chart
+                        .draw_series(std::iter::once(Cross::new(
+                            at(last),
+                            9,
+                            RED.stroke_width(3),
+                        )))
+                        .map_err(draw_err)?;
+                }
             }
             chart
                 .draw_series(ep.goals.iter().map(|g| {
                     Circle::new(
-                        (g[0], g[axis]),
-                        5,
+                        at(g),
+                        6,
                         if ep.success {
                             hue.filled()
                         } else {
@@ -95,7 +151,49 @@ pub fn draw(path: &Path, title: &str, episodes: &[EpisodePaths]) -> Result<bool>
                         },
                     )
                 }))
-                .map_err(|e| anyhow!("{e}"))?;
+                .map_err(draw_err)?;
+        }
+        if labelled && k == 0 {
+            // Legend lines with no data: what each mark and line means.
+            macro_rules! entry {
+                ($name:expr, $mark:expr) => {
+                    chart
+                        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                        .map_err(draw_err)?
+                        .label($name)
+                        .legend($mark);
+                };
+            }
+            entry!("gripper", |(x, y)| PathElement::new(
+                vec![(x, y), (x + 16, y)],
+                BLACK.stroke_width(2)
+            ));
+            entry!("object", |(x, y)| PathElement::new(
+                vec![(x, y), (x + 16, y)],
+                BLACK.mix(0.5).stroke_width(1)
+            ));
+            entry!("target (filled: success)", |(x, y)| Circle::new(
+                (x + 8, y),
+                5,
+                BLACK.stroke_width(2)
+            ));
+            entry!("start", |(x, y)| Rectangle::new(
+                [(x + 4, y - 4), (x + 12, y + 4)],
+                BLACK.filled()
+            ));
+            entry!("end", |(x, y)| TriangleMarker::new(
+                (x + 8, y),
+                6,
+                BLACK.filled()
+            ));
+            if episodes.iter().any(|e| e.failed) {
+                entry!("ended by an error", |(x, y)| Cross::new(
+                    (x + 8, y),
+                    6,
+                    RED.stroke_width(3)
+                ));
+            }
+            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
     }
     root.present()
@@ -110,10 +208,31 @@ pub struct Panel {
     pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
+/// The shared x axis of a time-series plot.
+pub struct XAxis<'a> {
+    /// Its label, e.g. "time (s)".
+    pub desc: &'a str,
+    /// Whether its values are counts (environment steps), labelled as
+    /// integers.
+    pub integer: bool,
+}
+
+/// Width of the legend column beside each time-series panel: a reward
+/// term's name is up to about 30 characters at 13 px.
+const LEGEND_WIDTH: u32 = 240;
+
 /// Draw panels stacked vertically, sharing the x axis (`lingo mpc`,
-/// `lingo train`).
-pub fn draw_time_series(path: &Path, title: &str, x_desc: &str, panels: &[Panel]) -> Result<bool> {
+/// `lingo train`). Panels with no series are left out.
+pub fn draw_time_series(path: &Path, title: &str, x: &XAxis, panels: &[Panel]) -> Result<bool> {
     let labelled = font();
+    let panels: Vec<&Panel> = panels
+        .iter()
+        .filter(|p| {
+            p.series
+                .iter()
+                .any(|(_, pts)| pts.iter().any(|(_, v)| v.is_finite()))
+        })
+        .collect();
     let height = 40 + 260 * panels.len().max(1) as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
@@ -125,6 +244,10 @@ pub fn draw_time_series(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
     };
     let areas = root.split_evenly((panels.len().max(1), 1));
     for (panel, area) in panels.iter().zip(areas.iter()) {
+        // The legend has a column of its own beside the chart, so it never
+        // covers a line, however many terms a reward has.
+        let (width, _) = area.dim_in_pixel();
+        let (area, legend) = area.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
         let points = panel.series.iter().flat_map(|(_, p)| p.iter());
         let (mut t1, mut lo, mut hi) = (1e-3f64, f64::INFINITY, f64::NEG_INFINITY);
         for &(t, v) in points {
@@ -138,7 +261,7 @@ pub fn draw_time_series(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
             (lo, hi) = (0.0, 1.0);
         }
         let pad = ((hi - lo) * 0.1).max(1e-3);
-        let mut b = ChartBuilder::on(area);
+        let mut b = ChartBuilder::on(&area);
         b.margin(12).x_label_area_size(30).y_label_area_size(55);
         if labelled {
             b.caption(&panel.title, ("sans-serif", 17));
@@ -147,17 +270,31 @@ pub fn draw_time_series(path: &Path, title: &str, x_desc: &str, panels: &[Panel]
             .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
             .map_err(|e| anyhow!("{e}"))?;
         if labelled {
-            chart
-                .configure_mesh()
-                .x_desc(x_desc)
-                .draw()
-                .map_err(|e| anyhow!("{e}"))?;
+            let integer = |v: &f64| format!("{v:.0}");
+            let mut mesh = chart.configure_mesh();
+            mesh.x_desc(x.desc);
+            if x.integer {
+                mesh.x_label_formatter(&integer);
+            }
+            mesh.draw().map_err(|e| anyhow!("{e}"))?;
         }
         for (i, (name, pts)) in panel.series.iter().enumerate() {
-            draw_line(&mut chart, i, name, pts.iter().copied(), labelled)?;
+            draw_line(&mut chart, i, name, pts.iter().copied(), false)?;
         }
         if labelled {
-            draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
+            for (i, (name, _)) in panel.series.iter().enumerate() {
+                let y = 40 + 17 * i as i32;
+                let colour = Palette99::pick(i);
+                legend
+                    .draw(&PathElement::new(
+                        vec![(6, y), (24, y)],
+                        colour.stroke_width(2),
+                    ))
+                    .map_err(|e| anyhow!("{e}"))?;
+                legend
+                    .draw(&Text::new(name.as_str(), (30, y - 7), ("sans-serif", 13)))
+                    .map_err(|e| anyhow!("{e}"))?;
+            }
         }
     }
     root.present()

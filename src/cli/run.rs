@@ -5,22 +5,45 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use lingo::envs::panda::binding::run_episode;
 use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::Task;
 use lingo::runtime::Controller;
 
-pub fn run(
-    controller: &Path,
-    env: &str,
-    episodes: u64,
+use super::args::Format;
+
+/// What `lingo run` was asked for.
+pub struct Args<'a> {
+    pub controller: &'a Path,
+    pub env: &'a str,
+    pub episodes: u64,
+    pub seed: u64,
+    pub dense: bool,
+    pub trace: Option<&'a Path>,
+    pub plot: Option<&'a Path>,
+    pub format: Format,
+}
+
+/// An episode that ended in an error instead of success or the time limit.
+#[derive(serde::Serialize)]
+struct EpisodeFailure {
+    episode: u64,
     seed: u64,
-    dense: bool,
-    trace: Option<&Path>,
-    plot: Option<&Path>,
-) -> Result<ExitCode> {
+    message: String,
+}
+
+pub fn run(a: &Args) -> Result<ExitCode> {
+    let Args {
+        controller,
+        env,
+        episodes,
+        seed,
+        dense,
+        trace,
+        plot,
+        format,
+    } = *a;
     const PLOTTED: u64 = 10;
     let mut paths: Vec<super::plot::EpisodePaths> = Vec::new();
     let Some(task) = Task::parse(env) else {
@@ -35,7 +58,7 @@ pub fn run(
         );
     }
     let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
-    let name = controller.display().to_string();
+    let name = super::source_name(controller);
     let checked = super::checked_program(controller, &schema)?;
     let mut c = Controller::from_program(checked.program, &schema)?;
     let reward = if dense {
@@ -51,18 +74,16 @@ pub fn run(
             );
             writeln!(
                 f,
-                "episode,step,reward,success,observation...,desired_goal..."
+                "episode,seed,step,reward,success,{}",
+                lingo::envs::panda::binding::columns(task).join(",")
             )?;
             Some(f)
         }
         None => None,
     };
-    let bar = ProgressBar::new(episodes);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, {msg} [{elapsed}]")
-            .expect("a valid template"),
-    );
-    let (mut successes, mut steps_total, mut return_total, mut errors) = (0u64, 0u64, 0.0, 0u64);
+    let bar = super::output::bar(episodes, "episodes");
+    let (mut successes, mut steps_total, mut return_total) = (0u64, 0u64, 0.0);
+    let mut failures: Vec<EpisodeFailure> = Vec::new();
     let at = if task.gripper_free() { 7 } else { 6 };
     for k in 0..episodes {
         let mut ep = super::plot::EpisodePaths::default();
@@ -85,19 +106,21 @@ pub fn run(
                     .map(|g| [g[0], g[1], g[2]])
                     .collect();
             }
-            if let (Some(f), Some(s)) = (trace_file.as_mut(), step) {
+            if let (Some(f), Some(r)) = (trace_file.as_mut(), step) {
                 let cols: Vec<String> = obs
                     .observation
                     .iter()
                     .chain(&obs.desired_goal)
+                    .chain(r.output)
                     .map(|v| format!("{v:.6}"))
                     .collect();
                 n += 1;
                 if let Err(err) = writeln!(
                     f,
-                    "{k},{n},{},{},{}",
-                    s.reward,
-                    u8::from(s.info.is_success),
+                    "{k},{},{n},{},{},{}",
+                    seed + k,
+                    r.step.reward,
+                    u8::from(r.step.info.is_success),
                     cols.join(",")
                 ) {
                     trace_error.get_or_insert(err);
@@ -109,15 +132,31 @@ pub fn run(
         }
         match result {
             Ok(episode) => {
+                super::output::detail!(
+                    "episode {k} (seed {}): {} after {} steps, return {:.2}",
+                    seed + k,
+                    if episode.success {
+                        "success"
+                    } else {
+                        "no success"
+                    },
+                    episode.steps,
+                    episode.ret
+                );
                 successes += u64::from(episode.success);
                 steps_total += episode.steps as u64;
                 return_total += episode.ret;
                 ep.success = episode.success;
             }
             Err(err) => {
-                errors += 1;
                 steps_total += e.steps() as u64;
-                bar.suspend(|| eprintln!("episode {k}, {err}"));
+                bar.suspend(|| eprintln!("error: episode {k} (seed {}), {err}", seed + k));
+                ep.failed = true;
+                failures.push(EpisodeFailure {
+                    episode: k,
+                    seed: seed + k,
+                    message: err.to_string(),
+                });
             }
         }
         if record {
@@ -127,29 +166,83 @@ pub fn run(
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if let Some(mut f) = trace_file {
+        f.flush().context("writing the trace")?;
+    }
     let n = episodes.max(1) as f64;
-    println!(
-        "{} on {}: success rate {:.3} over {episodes} episodes (seeds {seed}..{}), mean episode length {:.1}, mean return {:.2}{}",
-        name,
-        task.env_name(),
-        successes as f64 / n,
-        seed + episodes,
-        steps_total as f64 / n,
-        return_total / n,
-        if errors > 0 { format!(", {errors} episode(s) ended by an error") } else { String::new() }
-    );
-    if let Some(p) = plot {
-        let labelled = super::plot::draw(p, &format!("{name} on {}", task.env_name()), &paths)?;
-        println!(
-            "paths of {} episode(s) drawn in {}{}",
-            paths.len(),
-            p.display(),
-            if labelled {
-                ""
-            } else {
-                " (no system font found, so without labels)"
+    let drawn = match plot {
+        Some(p) => {
+            let file = controller
+                .file_name()
+                .map_or(name.clone(), |f| f.to_string_lossy().into_owned());
+            let title = format!("{file} on {}", task.env_name());
+            Some(super::plot::draw(p, &title, &paths)?)
+        }
+        None => None,
+    };
+    let summary = Summary {
+        controller: name,
+        env: task.env_name(),
+        episodes,
+        first_seed: seed,
+        success_rate: successes as f64 / n,
+        mean_length: steps_total as f64 / n,
+        mean_return: return_total / n,
+        errors: failures,
+        trace: trace.map(|p| p.display().to_string()),
+        plot: plot.map(|p| p.display().to_string()),
+    };
+    match format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&summary)?),
+        Format::Human => {
+            println!(
+                "{} on {}: success rate {:.3} over {episodes} episodes (seeds {seed}..{}), mean episode length {:.1}, mean return {:.2}{}",
+                summary.controller,
+                summary.env,
+                summary.success_rate,
+                seed + episodes,
+                summary.mean_length,
+                summary.mean_return,
+                match summary.errors.len() {
+                    0 => String::new(),
+                    k => format!(", {k} episode(s) ended by an error"),
+                }
+            );
+            if let (Some(p), Some(labelled)) = (plot, drawn) {
+                super::output::note!(
+                    "paths of {} episode(s) drawn in {}{}",
+                    paths.len(),
+                    p.display(),
+                    if labelled {
+                        ""
+                    } else {
+                        " (no system font found, so without labels)"
+                    }
+                );
             }
-        );
+        }
+    }
+    if !summary.errors.is_empty() {
+        return Err(super::Rejected(format!(
+            "{} of {episodes} episode(s) ended in an error",
+            summary.errors.len()
+        ))
+        .into());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `lingo run`'s result, as text or JSON.
+#[derive(serde::Serialize)]
+struct Summary {
+    controller: String,
+    env: &'static str,
+    episodes: u64,
+    first_seed: u64,
+    success_rate: f64,
+    mean_length: f64,
+    mean_return: f64,
+    errors: Vec<EpisodeFailure>,
+    trace: Option<String>,
+    plot: Option<String>,
 }

@@ -3,15 +3,13 @@
 use std::ops::ControlFlow;
 use std::path::Path;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::OnceLock;
 
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
-use super::args::{AlgoArg, TrainArgs, TrainKnobs};
-use super::plot::{draw_bands, draw_time_series, Band, Panel};
+use super::args::{AlgoArg, Format, TrainArgs, TrainKnobs};
+use super::plot::{draw_bands, draw_time_series, Band, Panel, XAxis};
 use lingo::envs::panda::binding::PandaBinding;
 use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::Task;
@@ -34,21 +32,6 @@ struct RunMeta {
     dense: bool,
     /// For the reader; the checkpoint holds the configuration in force.
     config: Option<TrainConfig>,
-}
-
-/// Set by Ctrl-C; the loop stops at the next episode boundary and saves.
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-
-fn install_ctrl_c() {
-    static ONCE: OnceLock<()> = OnceLock::new();
-    ONCE.get_or_init(|| {
-        let _ = ctrlc::set_handler(|| {
-            if INTERRUPTED.swap(true, Ordering::SeqCst) {
-                // A second Ctrl-C: the last checkpoint on disk is whole.
-                std::process::exit(130);
-            }
-        });
-    });
 }
 
 fn set_threads(threads: Option<usize>) -> Result<()> {
@@ -98,6 +81,15 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
     }
     if let Some(v) = k.gradient_steps {
         cfg.gradient_steps = v;
+    }
+    if let Some(v) = k.learning_rate {
+        cfg.td3.learning_rate = v;
+    }
+    if let Some(v) = k.batch_size {
+        cfg.td3.batch_size = v;
+    }
+    if let Some(v) = k.buffer_size {
+        cfg.buffer_size = v;
     }
     let r = &mut cfg.rlingua;
     if let Some(v) = k.mix {
@@ -186,43 +178,108 @@ fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher<PandaBinding>> {
     Ok(lingo::rl::panda::teacher(task, c)?)
 }
 
+/// Flags `--resume` applies; the run's own settings decide the rest.
+const RESUME_APPLIES: [&str; 5] = ["steps", "controller", "threads", "out", "resume"];
+
 pub fn train(a: &TrainArgs) -> Result<ExitCode> {
     set_threads(a.knobs.threads)?;
-    let task = task_of(&a.env)?;
-    let algo: Algo = a.algo.into();
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let ckpt = a.out.join(CHECKPOINT);
-    let mut env = make_env(task, a.dense);
-    let (mut trainer, controller_file) = if a.resume {
+    let (mut trainer, controller_file, task, dense) = if a.resume {
         let mut t = Trainer::load(&ckpt)
             .with_context(|| format!("resuming from {} (no run to resume?)", ckpt.display()))?;
-        if t.env_name() != task.env_name() || t.config().algo != algo {
+        let task = task_of(t.env_name())?;
+        let algo = t.config().algo;
+        let given_env = a.env.as_deref().map(task_of).transpose()?;
+        let given_algo = a
+            .given
+            .iter()
+            .any(|g| g == "algo")
+            .then(|| Algo::from(a.algo));
+        if given_env.is_some_and(|e| e != task) || given_algo.is_some_and(|g| g != algo) {
             bail!(
                 "{} holds a {} run on {}, not {} on {}",
                 a.out.display(),
-                t.config().algo.name(),
-                t.env_name(),
                 algo.name(),
-                task.env_name()
+                task.env_name(),
+                given_algo.unwrap_or(algo).name(),
+                given_env.unwrap_or(task).env_name()
             );
         }
-        t.set_steps(a.steps.max(t.env_steps()));
+        let ignored: Vec<String> = a
+            .given
+            .iter()
+            .filter(|g| {
+                !RESUME_APPLIES.contains(&g.as_str()) && !matches!(g.as_str(), "env" | "algo")
+            })
+            .map(|g| format!("--{g}"))
+            .collect();
+        let applied: Vec<String> = a
+            .given
+            .iter()
+            .filter(|g| RESUME_APPLIES[..3].contains(&g.as_str()))
+            .map(|g| format!("--{g}"))
+            .collect();
+        super::output::note!(
+            "resuming the {} run on {} in {} at step {}{}{}",
+            algo.name(),
+            task.env_name(),
+            a.out.display(),
+            t.env_steps(),
+            if applied.is_empty() {
+                String::new()
+            } else {
+                format!("; applying {}", applied.join(", "))
+            },
+            if ignored.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; ignoring {} (the run keeps its own settings; start a new run to change them)",
+                    ignored.join(", ")
+                )
+            }
+        );
+        if a.given.iter().any(|g| g == "steps") {
+            t.set_steps(a.steps.max(t.env_steps()));
+        }
+        let dense = read_meta(&a.out).is_some_and(|m| m.dense);
         let copy = a.out.join(CONTROLLER_COPY);
         let file = a
             .controller
             .clone()
             .or_else(|| copy.exists().then_some(copy));
-        (t, file)
+        (t, file, task, dense)
     } else {
+        let task = task_of(
+            a.env
+                .as_deref()
+                .expect("clap requires --env without --resume"),
+        )?;
         if ckpt.exists() {
             bail!(
                 "{} already holds a run; pass --resume to continue it or choose another --out",
                 a.out.display()
             );
         }
-        let cfg = config(task, algo, a.steps, a.seed, &a.knobs)?;
-        (Trainer::new(cfg, &env)?, a.controller.clone())
+        let mut cfg = config(task, a.algo.into(), a.steps, a.seed, &a.knobs)?;
+        if let Some(path) = &a.config {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            cfg = cfg
+                .with_toml(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        }
+        let env = make_env(task, a.dense);
+        (
+            Trainer::new(cfg, &env)?,
+            a.controller.clone(),
+            task,
+            a.dense,
+        )
     };
+    let algo = trainer.config().algo;
+    let mut env = make_env(task, dense);
     let mut teacher = match (algo.guided(), &controller_file) {
         (true, None) => bail!(
             "--algo {} learns from a controller; give --controller FILE",
@@ -230,13 +287,13 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
         ),
         (true, Some(f)) => Some(teacher(task, f)?),
         (false, Some(_)) => {
-            eprintln!("note: td3 does not use the controller; ignoring --controller");
+            super::output::note!("note: td3 does not use the controller; ignoring --controller");
             None
         }
         (false, None) => None,
     };
     if !a.resume {
-        write_meta(&a.out, task, algo, a.dense, trainer.config())?;
+        write_meta(&a.out, task, algo, dense, trainer.config())?;
         if let (Some(_), Some(f)) = (&teacher, &controller_file) {
             std::fs::copy(f, a.out.join(CONTROLLER_COPY))
                 .with_context(|| format!("copying {} into the run", f.display()))?;
@@ -295,9 +352,15 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
             a.out.display(),
             trainer.config().steps
         );
-        return Ok(ExitCode::from(130));
+        return Ok(ExitCode::from(super::interrupt::EXIT));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The run directory's `run.toml`, if it reads.
+fn read_meta(dir: &Path) -> Option<RunMeta> {
+    let text = std::fs::read_to_string(dir.join(META)).ok()?;
+    toml::from_str(&text).ok()
 }
 
 fn write_meta(out: &Path, task: Task, algo: Algo, dense: bool, cfg: &TrainConfig) -> Result<()> {
@@ -320,7 +383,7 @@ fn run_one(
     out: &Path,
     verbose: bool,
 ) -> Result<Stopped> {
-    install_ctrl_c();
+    super::interrupt::install();
     let ckpt = out.join(CHECKPOINT);
     let bar = ProgressBar::new(t.config().steps);
     bar.set_style(
@@ -374,7 +437,7 @@ fn run_one(
                 }
             }
         }
-        if INTERRUPTED.load(Ordering::SeqCst) {
+        if super::interrupt::requested() {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())
@@ -433,14 +496,21 @@ fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
             h.iter().map(|p| (p.step as f64, f(p))).collect::<Vec<_>>(),
         )
     };
+    // TD3 has no controller: no p_LLM and no imitation loss to draw.
+    let learns_from_controller = !matches!(t.config().algo, lingo::rl::config::Algo::Td3);
+    let mut success = vec![
+        series("evaluation", |p| p.success),
+        series("training (last 100 episodes)", |p| p.train_success),
+    ];
+    let mut losses = vec![series("critic", |p| p.critic_loss)];
+    if learns_from_controller {
+        success.push(series("p_llm", |p| p.p_llm));
+        losses.push(series("imitation", |p| p.imitation_loss));
+    }
     let panels = [
         Panel {
             title: "success".into(),
-            series: vec![
-                series("evaluation", |p| p.success),
-                series("training (last 100 episodes)", |p| p.train_success),
-                series("p_llm", |p| p.p_llm),
-            ],
+            series: success,
         },
         Panel {
             title: "mean Q1 on training batches".into(),
@@ -448,10 +518,7 @@ fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
         },
         Panel {
             title: "losses".into(),
-            series: vec![
-                series("critic", |p| p.critic_loss),
-                series("imitation", |p| p.imitation_loss),
-            ],
+            series: losses,
         },
     ];
     let title = format!(
@@ -460,15 +527,36 @@ fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
         t.env_name(),
         t.config().seed
     );
-    draw_time_series(path, &title, "environment steps", &panels)?;
+    let x = XAxis {
+        desc: "environment steps",
+        integer: true,
+    };
+    draw_time_series(path, &title, &x, &panels)?;
     Ok(())
 }
 
-pub fn eval(checkpoint: &Path, episodes: usize, controller: Option<&Path>) -> Result<ExitCode> {
+/// What `lingo eval` was asked for.
+pub struct EvalArgs<'a> {
+    /// A checkpoint, or the run directory holding it.
+    pub checkpoint: &'a Path,
+    pub episodes: usize,
+    pub controller: Option<&'a Path>,
+    /// First seed; the training's evaluation seeds when not given.
+    pub seed: Option<u64>,
+    pub format: Format,
+}
+
+pub fn eval(a: &EvalArgs) -> Result<ExitCode> {
+    let checkpoint = if a.checkpoint.is_dir() {
+        a.checkpoint.join(CHECKPOINT)
+    } else {
+        a.checkpoint.to_path_buf()
+    };
+    let checkpoint = checkpoint.as_path();
     let mut t = Trainer::load(checkpoint)?;
     let task = task_of(t.env_name())?;
     let residual = t.config().rlingua.residual_on(t.config().algo);
-    let mut base = match (residual, controller) {
+    let mut base = match (residual, a.controller) {
         (true, None) => bail!(
             "{} holds a residual policy, which corrects a controller: pass the run's --controller FILE",
             checkpoint.display()
@@ -478,26 +566,43 @@ pub fn eval(checkpoint: &Path, episodes: usize, controller: Option<&Path>) -> Re
     };
     let dense = checkpoint
         .parent()
-        .map(|d| d.join(META))
-        .and_then(|m| std::fs::read_to_string(m).ok())
-        .and_then(|s| toml::from_str::<RunMeta>(&s).ok())
+        .and_then(read_meta)
         .is_some_and(|m| m.dense);
     let mut env = make_env(task, dense);
-    let r = t.evaluate(
+    let first_seed = a.seed.unwrap_or(lingo::rl::trainer::EVAL_SEED_BASE);
+    let episodes = a.episodes;
+    let r = t.evaluate_from(
         &mut env,
         episodes,
+        first_seed,
         base.as_mut().map(|b| b as &mut dyn Teacher),
     );
-    println!(
-        "{} actor ({} after {} steps) on {}: success {:.2} over {episodes} episodes, mean return {:.2}, mean length {:.1}",
-        t.config().algo.name(),
-        checkpoint.display(),
-        t.env_steps(),
-        task.env_name(),
-        r.success,
-        r.mean_return,
-        r.mean_length
-    );
+    match a.format {
+        Format::Json => {
+            let value = serde_json::json!({
+                "checkpoint": checkpoint.display().to_string(),
+                "algo": t.config().algo.name(),
+                "env": task.env_name(),
+                "env_steps": t.env_steps(),
+                "episodes": episodes,
+                "first_seed": first_seed,
+                "success_rate": r.success,
+                "mean_return": r.mean_return,
+                "mean_length": r.mean_length,
+            });
+            println!("{}", serde_json::to_string_pretty(&value)?);
+        }
+        Format::Human => println!(
+            "{} actor ({} after {} steps) on {}: success {:.2} over {episodes} episodes (seeds from {first_seed}), mean return {:.2}, mean length {:.1}",
+            t.config().algo.name(),
+            checkpoint.display(),
+            t.env_steps(),
+            task.env_name(),
+            r.success,
+            r.mean_return,
+            r.mean_length
+        ),
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -548,7 +653,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
     )?;
     let Some(curves) = curves else {
         println!("interrupted; run the same command again to continue");
-        return Ok(ExitCode::from(130));
+        return Ok(ExitCode::from(super::interrupt::EXIT));
     };
     let table = experiment::summary_table(
         &experiment::Setup {

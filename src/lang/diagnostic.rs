@@ -354,6 +354,9 @@ impl Diagnostic {
     }
 }
 
+/// Most edits of one fix listed under a diagnostic.
+const MAX_LISTED_EDITS: usize = 4;
+
 /// Render diagnostics as rustc does, against the file they point into.
 ///
 /// ```
@@ -450,7 +453,17 @@ fn to_codespan(d: &Diagnostic, text: &str) -> cs::Diagnostic<()> {
             Applicability::MachineApplicable => "fix",
             Applicability::MaybeIncorrect => "suggestion",
         };
-        notes.push(format!("{kind}: {} — {}", fix.message, edits.join(", ")));
+        // A fix of many edits (a Python block translated whole) is named,
+        // not listed: its pieces mean nothing out of place.
+        if edits.len() > MAX_LISTED_EDITS {
+            notes.push(format!(
+                "{kind}: {} ({} edits; `lingo fix` applies them)",
+                fix.message,
+                edits.len()
+            ));
+        } else {
+            notes.push(format!("{kind}: {} — {}", fix.message, edits.join(", ")));
+        }
     }
     base.with_code(d.code.as_str())
         .with_message(&d.message)

@@ -1,6 +1,7 @@
 //! The receding-horizon loop: run the plans of one or more reward programs
 //! in sequence on one simulation, and record the trajectory.
 
+use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
 use mujoco_rs::prelude::MjData;
@@ -23,6 +24,9 @@ pub struct RunStats {
     pub simulated: f64,
     /// Wall-clock time spent.
     pub wall: Duration,
+    /// `progress` stopped the run before its end (the trajectory holds
+    /// what was simulated until then).
+    pub stopped: bool,
 }
 
 impl RunStats {
@@ -34,14 +38,16 @@ impl RunStats {
 
 /// Run `plans` in order on `robot`, each for its duration; the last one
 /// continues until `seconds` of simulated time if that is longer (and a
-/// shorter `seconds` cuts the sequence). `progress` gets the simulated time.
+/// shorter `seconds` cuts the sequence). `progress` gets the simulated time
+/// after every planning step; returning `ControlFlow::Break` stops the run
+/// there (Ctrl-C in `lingo mpc`), with what was simulated so far.
 pub fn run_programs(
     robot: &dyn MujocoRobot,
     plans: &[Plan],
     seconds: Option<f64>,
     settings: &PlannerSettings,
     seed: u64,
-    mut progress: impl FnMut(f64),
+    mut progress: impl FnMut(f64) -> ControlFlow<()>,
 ) -> Result<(Trajectory, RunStats), MpcError> {
     let model = robot.load()?;
     let mut data = MjData::new(&model);
@@ -118,9 +124,12 @@ pub fn run_programs(
                 terms,
                 qpos: data.qpos().to_vec(),
             });
-            progress(data.time());
+            if progress(data.time()).is_break() {
+                stats.stopped = true;
+                break;
+            }
         }
-        if data.time() >= total - 1e-9 {
+        if stats.stopped || data.time() >= total - 1e-9 {
             break;
         }
     }

@@ -234,8 +234,13 @@ pub fn render(
     Err(VideoError::NotBuilt.into())
 }
 
-/// Lay `frames` out left to right, top to bottom, `columns` to a row, and
-/// write them as one PNG.
+/// Height of the caption strip under each frame of a contact sheet: the
+/// 8-pixel glyphs drawn at twice their size, with 4 pixels above and below.
+const CAPTION_HEIGHT: usize = 24;
+
+/// Lay `frames` out left to right, top to bottom, `columns` to a row, each
+/// with its simulated time written under it (`t = 1.25 s`), and write them
+/// as one PNG.
 pub fn write_contact_sheet(frames: &Frames, columns: usize, path: &Path) -> Result<(), VideoError> {
     let (w, h) = (frames.width, frames.height);
     let n = frames.pixels.len();
@@ -244,27 +249,64 @@ pub fn write_contact_sheet(frames: &Frames, columns: usize, path: &Path) -> Resu
     }
     let columns = columns.clamp(1, n);
     let rows = n.div_ceil(columns);
+    let cell_h = h + CAPTION_HEIGHT;
     let sheet_w = columns * w;
-    let mut sheet = vec![255u8; sheet_w * rows * h * 3];
+    let mut sheet = vec![255u8; sheet_w * rows * cell_h * 3];
     for (k, frame) in frames.pixels.iter().enumerate() {
-        let (x0, y0) = ((k % columns) * w, (k / columns) * h);
+        let (x0, y0) = ((k % columns) * w, (k / columns) * cell_h);
         for y in 0..h {
             let src = &frame[y * w * 3..(y + 1) * w * 3];
             let at = ((y0 + y) * sheet_w + x0) * 3;
             sheet[at..at + w * 3].copy_from_slice(src);
+        }
+        if let Some(t) = frames.times.get(k) {
+            let caption = format!("t = {t:.2} s");
+            let text_w = caption.chars().count() * 16;
+            let x = x0 + w.saturating_sub(text_w) / 2;
+            draw_text(&mut sheet, sheet_w, x, y0 + h + 4, &caption);
         }
     }
     image::save_buffer(
         path,
         &sheet,
         sheet_w as u32,
-        (rows * h) as u32,
+        (rows * cell_h) as u32,
         image::ColorType::Rgb8,
     )
     .map_err(|source| VideoError::Png {
         path: path.to_path_buf(),
         source,
     })
+}
+
+/// Write `text` in black into an RGB image `width` pixels wide, from its
+/// top-left corner `(x, y)`, with font8x8's ASCII glyphs at twice their size;
+/// pixels outside the image are skipped.
+fn draw_text(rgb: &mut [u8], width: usize, x: usize, y: usize, text: &str) {
+    const SCALE: usize = 2;
+    let height = rgb.len() / 3 / width.max(1);
+    for (i, c) in text.chars().enumerate() {
+        let Some(glyph) = font8x8::legacy::BASIC_LEGACY.get(c as usize) else {
+            continue;
+        };
+        for (row, bits) in glyph.iter().enumerate() {
+            for col in 0..8 {
+                if bits & (1 << col) == 0 {
+                    continue;
+                }
+                for dy in 0..SCALE {
+                    for dx in 0..SCALE {
+                        let px = x + (i * 8 + col) * SCALE + dx;
+                        let py = y + row * SCALE + dy;
+                        if px < width && py < height {
+                            let at = (py * width + px) * 3;
+                            rgb[at..at + 3].fill(0);
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// Encode `frames` at `fps` into an MP4 with the `ffmpeg` on `PATH`.

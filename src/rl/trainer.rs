@@ -790,6 +790,18 @@ impl Trainer {
         &mut self,
         env: &mut E,
         episodes: usize,
+        teacher: Option<&mut (dyn Teacher + '_)>,
+    ) -> EvalResult {
+        self.evaluate_from(env, episodes, EVAL_SEED_BASE, teacher)
+    }
+
+    /// [`evaluate`](Self::evaluate) on the episodes seeded `first_seed`,
+    /// `first_seed + 1`, … instead of the fixed evaluation seeds.
+    pub fn evaluate_from<E: Env>(
+        &mut self,
+        env: &mut E,
+        episodes: usize,
+        first_seed: u64,
         mut teacher: Option<&mut (dyn Teacher + '_)>,
     ) -> EvalResult {
         let mut s = std::mem::take(&mut self.scratch);
@@ -816,7 +828,7 @@ impl Trainer {
             }
             Ok(())
         };
-        let result = evaluate_with(env, episodes, &mut policy);
+        let result = evaluate_from_seed(env, episodes, first_seed, &mut policy);
         self.scratch = s;
         result
     }
@@ -825,10 +837,21 @@ impl Trainer {
 /// Run `policy` on the fixed evaluation episodes. A policy failure ends
 /// its episode unsolved.
 pub fn evaluate_with<E: Env>(env: &mut E, episodes: usize, policy: &mut dyn Teacher) -> EvalResult {
+    evaluate_from_seed(env, episodes, EVAL_SEED_BASE, policy)
+}
+
+/// [`evaluate_with`] on the episodes seeded `first_seed`, `first_seed + 1`,
+/// … (wrapping past `u64::MAX`).
+pub fn evaluate_from_seed<E: Env>(
+    env: &mut E,
+    episodes: usize,
+    first_seed: u64,
+    policy: &mut dyn Teacher,
+) -> EvalResult {
     let (mut successes, mut ret, mut len) = (0usize, 0.0, 0usize);
     let mut action = vec![0.0; env.action_dim()];
     for k in 0..episodes {
-        let mut obs = env.reset(EVAL_SEED_BASE + k as u64);
+        let mut obs = env.reset(first_seed.wrapping_add(k as u64));
         loop {
             if policy.act(&obs, &mut action).is_err() {
                 break;

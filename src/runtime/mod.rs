@@ -13,6 +13,7 @@ mod error;
 mod inputs;
 pub mod reference;
 mod reward;
+mod snapshot;
 
 /// The schema programs are checked against, re-exported for embedders.
 pub use crate::lang::schema::Schema;
@@ -20,6 +21,7 @@ pub use controller::{Controller, NonFinite};
 pub use error::RuntimeError;
 pub use inputs::Inputs;
 pub use reward::{Plan, RewardProgram, RewardSpec, TermCall};
+pub use snapshot::snapshot;
 
 use crate::lang::diagnostic::{Code, Diagnostic};
 use crate::lang::extract::{self, Want};

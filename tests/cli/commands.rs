@@ -53,11 +53,13 @@ fn check_exit_codes() {
         "manipulator-reward",
     ]);
     assert_eq!(bad.status.code(), Some(1));
-    let stdout = String::from_utf8_lossy(&bad.stdout);
+    // Diagnostics on stderr, the verdict on stdout.
+    let stderr = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        stdout.contains("error[E0204]") && stdout.contains("did you mean `\"apple\"`?"),
-        "{stdout}"
+        stderr.contains("error[E0204]") && stderr.contains("did you mean `\"apple\"`?"),
+        "{stderr}"
     );
+    assert!(String::from_utf8_lossy(&bad.stdout).starts_with("error: "));
 
     for usage in [
         vec!["check", "no-such-file.md", "--schema", "panda-reach"],
@@ -210,7 +212,7 @@ fn mpc_writes_its_results_and_a_contact_sheet_or_says_why_not() {
         "{}",
         String::from_utf8_lossy(&ok.stderr)
     );
-    assert!(String::from_utf8_lossy(&ok.stdout).contains("2 frames"));
+    assert!(String::from_utf8_lossy(&ok.stderr).contains("2 frames"));
     let png = std::fs::read(&sheet).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 
@@ -335,7 +337,7 @@ fn explain_prints_a_code_and_check_points_to_it() {
         "manipulator-reward",
     ]);
     assert_eq!(out.status.code(), Some(1));
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = String::from_utf8_lossy(&out.stderr);
     assert!(
         text.contains("For more information about this error, try `lingo explain E0204`."),
         "{text}"

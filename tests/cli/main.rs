@@ -1,5 +1,6 @@
 //! The `lingo` command as a user runs it.
 
 mod commands;
+mod consistency;
 mod generate;
 mod train;

@@ -170,7 +170,8 @@ fn rlingua_without_a_controller_and_a_bad_controller_are_refused() {
         "--out",
         &out,
     ]);
-    assert_eq!(wrong.status.code(), Some(2));
+    // A rejected program is status 1 in every subcommand, as in `check`.
+    assert_eq!(wrong.status.code(), Some(1));
     let err = String::from_utf8_lossy(&wrong.stderr);
     assert!(err.contains("does not check against panda-push"), "{err}");
     // rlingua-plus's switches are not the paper's, and settings that make

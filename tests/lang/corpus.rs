@@ -1,7 +1,8 @@
 //! The corpus: LLM-style answers, valid and invalid. Every valid one checks;
 //! every invalid one fails with the code its file name starts with; every
-//! Python-habit case is repaired by `fix`. Snapshots record the extracted
-//! program, the IR and the diagnostics.
+//! Python-habit case is repaired by `fix`. Each answer's snapshot is
+//! [`lingo::runtime::snapshot`]: the extraction, the program, the
+//! diagnostics and the IR, as a test author in another crate would take it.
 
 use crate::common;
 
@@ -25,8 +26,11 @@ fn valid_programs_check_and_snapshot() {
                 render(program, &result.diagnostics)
             )
         });
-        insta::assert_snapshot!("program", program);
-        insta::assert_snapshot!("ir", ir.to_string());
+        let _ = ir;
+        insta::assert_snapshot!(
+            "answer",
+            lingo::runtime::snapshot("answer.md", &answer, &schema)
+        );
     });
 }
 
@@ -41,8 +45,9 @@ fn invalid_programs_fail_with_their_code() {
         let want = Code::from_code(name.split('-').next().unwrap())
             .unwrap_or_else(|| panic!("{name}: no code prefix"));
         let checked = lingo::runtime::check_answer(&answer, &schema);
-        let (diags, program) = (checked.result.diagnostics, checked.program);
-        let codes: Vec<Code> = diags
+        let codes: Vec<Code> = checked
+            .result
+            .diagnostics
             .iter()
             .filter(|d| d.is_error())
             .map(|d| d.code)
@@ -51,8 +56,10 @@ fn invalid_programs_fail_with_their_code() {
             codes.contains(&want),
             "{name}: expected {want}, got {codes:?}"
         );
-        insta::assert_snapshot!("program", program);
-        insta::assert_snapshot!("diagnostics", render(&answer, &diags));
+        insta::assert_snapshot!(
+            "answer",
+            lingo::runtime::snapshot("answer.md", &answer, &schema)
+        );
     });
 }
 

@@ -14,6 +14,9 @@ pub struct Task {
     pub instruction: &'static str,
     /// The hand-written reward program for it, under `examples/rewards/`.
     pub example: &'static str,
+    /// That program's text, built in (what `lingo mpc --task` runs when
+    /// no `--reward` is given).
+    pub program: &'static str,
     /// Planner settings the task needs on top of the robot's defaults, as
     /// TOML (empty for none) — as a MuJoCo MPC task declares its own
     /// `agent_horizon`. `lingo mpc --task` applies them before `--planner`.
@@ -84,7 +87,7 @@ fn face(t: &Trajectory, heading: f64, what: &str) -> Result<Verdict, MujocoError
     let upright = last(t, "up_z")?;
     verdict(
         err < 0.3 && upright > 0.8,
-        format!("final heading {err:.2} rad from {what}, torso up-vector z {upright:.2}"),
+        format!("final heading {err:.2} rad from {what} (needs < 0.3), torso up-vector z {upright:.2} (needs > 0.8)"),
     )
 }
 
@@ -103,6 +106,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Face the sunrise",
         example: "quadruped_face_sunrise.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_face_sunrise.rhai"),
         planner: "",
         check: |t| face(t, 0.0, "east"),
     },
@@ -111,6 +115,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Face the sunset",
         example: "quadruped_face_sunset.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_face_sunset.rhai"),
         planner: "",
         check: |t| face(t, std::f64::consts::PI, "west"),
     },
@@ -119,6 +124,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Sit down",
         example: "quadruped_sit_down.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_sit_down.rhai"),
         planner: "",
         check: |t| {
             let h = mean(&tail(t, "torso_height", 0.5)?);
@@ -126,7 +132,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
             let roll = last(t, "roll")?.abs();
             verdict(
                 h < start - 0.08 && roll < 0.3,
-                format!("torso from {start:.2} m to {h:.2} m, roll {roll:.2} rad"),
+                format!("torso from {start:.2} m to {h:.2} m (needs 0.08 m lower), roll {roll:.2} rad (needs < 0.3)"),
             )
         },
     },
@@ -135,12 +141,15 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Roll over",
         example: "quadruped_roll_over.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_roll_over.rhai"),
         planner: "",
         check: |t| {
             let up = mean(&tail(t, "up_z", 0.5)?);
             verdict(
                 up < -0.7,
-                format!("torso up-vector z {up:.2} over the last 0.5 s (belly up is −1)"),
+                format!(
+                    "torso up-vector z {up:.2} over the last 0.5 s (needs < −0.7; belly up is −1)"
+                ),
             )
         },
     },
@@ -149,12 +158,13 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Spin as fast as you can",
         example: "quadruped_spin_fast.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_spin_fast.rhai"),
         planner: "",
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
             verdict(
                 w > 1.5,
-                format!("mean yaw rate {w:.2} rad/s over the last second"),
+                format!("mean yaw rate {w:.2} rad/s over the last second (needs > 1.5)"),
             )
         },
     },
@@ -163,6 +173,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Lift the front right paw",
         example: "quadruped_lift_paw.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_lift_paw.rhai"),
         planner: "",
         check: |t| lifted(t, "front_right", 0.08),
     },
@@ -171,6 +182,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Lift the front right paw higher",
         example: "quadruped_lift_paw_higher.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_lift_paw_higher.rhai"),
         planner: "",
         check: |t| lifted(t, "front_right", 0.16),
     },
@@ -179,6 +191,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Spin with the front left and back right paws lifted",
         example: "quadruped_spin_lifted_paws.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_spin_lifted_paws.rhai"),
         planner: "",
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
@@ -187,7 +200,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
             verdict(
                 w > 1.0 && a > 0.05 && b > 0.05,
                 format!(
-                    "yaw rate {w:.2} rad/s, front left {a:.3} m, back right {b:.3} m (last second)"
+                    "yaw rate {w:.2} rad/s (needs > 1.0), front left {a:.3} m, back right {b:.3} m (each needs > 0.05) over the last second"
                 ),
             )
         },
@@ -197,6 +210,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         robot: Robot::Quadruped,
         instruction: "Stand up on the two back feet and keep balance",
         example: "quadruped_stand_hind_legs.rhai",
+        program: include_str!("../../../examples/rewards/quadruped_stand_hind_legs.rhai"),
         // Balancing on two point feet needs to see a fall coming: about
         // three of its 0.25 s time constants, not the default 0.35 s.
         planner: "horizon = 0.8",
@@ -204,7 +218,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
             let h = tail(t, "torso_height", 1.0)?;
             let p = tail(t, "pitch", 1.0)?;
             let (hm, pm) = (min(&h), min(&p));
-            verdict(hm > 0.5 && pm > 1.0, format!("torso at least {hm:.2} m up and pitched at least {pm:.2} rad over the last second"))
+            verdict(hm > 0.5 && pm > 1.0, format!("torso at least {hm:.2} m up (needs > 0.5) and pitched at least {pm:.2} rad (needs > 1.0) over the last second"))
         },
     },
 ];
@@ -245,13 +259,14 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Touch the apple",
         example: "manipulator_touch_apple.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_touch_apple.rhai"),
         planner: "",
         check: |t| {
             let touched = col(t, "apple_touched")?.iter().any(|v| *v > 0.5);
             verdict(
                 touched,
                 format!(
-                    "the hand {} the apple",
+                    "the hand {} the apple (needs one touch)",
                     if touched { "touched" } else { "never touched" }
                 ),
             )
@@ -262,6 +277,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Lift the apple to 0.5 m",
         example: "manipulator_lift_apple.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_lift_apple.rhai"),
         planner: "",
         check: |t| {
             let s = held_above(t, &["apple_height"], 0.4)?;
@@ -276,6 +292,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Move the apple to the bowl",
         example: "manipulator_apple_to_bowl.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_apple_to_bowl.rhai"),
         planner: "",
         // L2R's criterion is the distance alone. The bowl must also end
         // upright (within about 25° of vertical): a planner can close the
@@ -297,13 +314,14 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Place the box upright",
         example: "manipulator_box_upright.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_box_upright.rhai"),
         planner: "",
         check: |t| {
             let z = last(t, "box_up_z")?.abs();
             verdict(
                 z < 0.3,
                 format!(
-                    "box z axis {:.0}° from the table plane at the end",
+                    "box z axis {:.0}° from the table plane at the end (needs < 17°)",
                     z.asin().to_degrees()
                 ),
             )
@@ -314,12 +332,13 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Flip the box",
         example: "manipulator_flip_box.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_flip_box.rhai"),
         planner: "",
         check: |t| {
             let z = last(t, "box_up_z")?;
             verdict(
                 z < -0.7,
-                format!("box up vector z {z:.2} at the end (upside down is −1)"),
+                format!("box up vector z {z:.2} at the end (needs < −0.7; upside down is −1)"),
             )
         },
     },
@@ -328,6 +347,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Lift the apple and the banana together",
         example: "manipulator_lift_two.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_lift_two.rhai"),
         planner: "",
         check: |t| {
             let s = held_above(t, &["apple_height", "banana_height"], 0.4)?;
@@ -342,6 +362,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Turn on the faucet",
         example: "manipulator_turn_on_faucet.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_turn_on_faucet.rhai"),
         planner: "",
         check: |t| {
             let f = col(t, "faucet_fraction")?
@@ -362,6 +383,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         robot: Robot::Manipulator,
         instruction: "Open the drawer",
         example: "manipulator_open_drawer_grip.rhai",
+        program: include_str!("../../../examples/rewards/manipulator_open_drawer_grip.rhai"),
         planner: "",
         check: |t| {
             let f = last(t, "drawer_fraction")?;

@@ -36,42 +36,27 @@ impl PandaBinding {
     /// schema must be the task's).
     pub fn new(task: Task, inputs: &Inputs) -> Result<Self, RuntimeError> {
         let mut copies = Vec::new();
-        let mut bind = |name: &str, from_goal: bool, src: usize, len: usize| {
-            let dst = inputs.slot(name, len)?.start;
+        let (mut observation_width, mut goal_width) = (0, 0);
+        for field in layout(task) {
+            let dst = inputs.slot(&field.name, field.len)?.start;
             copies.push(Copy {
-                from_goal,
-                src,
+                from_goal: field.from_goal,
+                src: field.at,
                 dst,
-                len,
+                len: field.len,
             });
-            Ok::<_, RuntimeError>(src + len)
-        };
-        bind("gripper_position", false, 0, 3)?;
-        let mut at = bind("gripper_speed", false, 3, 3)?;
-        if task.gripper_free() {
-            at = bind("gripper_finger_distance", false, at, 1)?;
-        }
-        let prefixes: &[&str] = match task.num_objects() {
-            0 => &[],
-            1 => &["object"],
-            _ => &["object1", "object2"],
-        };
-        for p in prefixes {
-            for part in ["position", "orientation", "speed", "rotational_speed"] {
-                at = bind(&format!("{p}_{part}"), false, at, 3)?;
+            let end = field.at + field.len;
+            if field.from_goal {
+                goal_width = goal_width.max(end);
+            } else {
+                observation_width = observation_width.max(end);
             }
         }
-        let goal_width = if task == Task::Stack {
-            bind("target1_position", true, 0, 3)?;
-            bind("target2_position", true, 3, 3)?
-        } else {
-            bind("target_position", true, 0, 3)?
-        };
         Ok(PandaBinding {
             task,
             copies,
             inputs_width: inputs.as_slice().len(),
-            observation_width: at,
+            observation_width,
             goal_width,
         })
     }
@@ -116,6 +101,108 @@ impl PandaBinding {
     pub fn action(&self, out: &[f64]) -> Vec<f64> {
         to_action(self.task, out)
     }
+}
+
+/// One named slice of a task's observation or desired goal: a `panda-*`
+/// schema input.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Field {
+    /// The input's name, e.g. `object_position`.
+    pub name: String,
+    /// Whether it is read from the desired goal (else the observation).
+    pub from_goal: bool,
+    /// Where it starts.
+    pub at: usize,
+    /// How many values.
+    pub len: usize,
+}
+
+/// The observation and goal layout of `task`, in order: grasp point
+/// position and velocity, finger width (when free), then per object
+/// position, orientation, velocity and angular velocity; the targets come
+/// from the desired goal.
+pub fn layout(task: Task) -> Vec<Field> {
+    let mut fields = Vec::new();
+    let mut at = 0;
+    let push = |fields: &mut Vec<Field>, name: String, from_goal: bool, at: usize, len: usize| {
+        fields.push(Field {
+            name,
+            from_goal,
+            at,
+            len,
+        });
+        at + len
+    };
+    at = push(&mut fields, "gripper_position".into(), false, at, 3);
+    at = push(&mut fields, "gripper_speed".into(), false, at, 3);
+    if task.gripper_free() {
+        at = push(&mut fields, "gripper_finger_distance".into(), false, at, 1);
+    }
+    let prefixes: &[&str] = match task.num_objects() {
+        0 => &[],
+        1 => &["object"],
+        _ => &["object1", "object2"],
+    };
+    for p in prefixes {
+        for part in ["position", "orientation", "speed", "rotational_speed"] {
+            at = push(&mut fields, format!("{p}_{part}"), false, at, 3);
+        }
+    }
+    if task == Task::Stack {
+        push(&mut fields, "target1_position".into(), true, 0, 3);
+        push(&mut fields, "target2_position".into(), true, 3, 3);
+    } else {
+        push(&mut fields, "target_position".into(), true, 0, 3);
+    }
+    fields
+}
+
+/// Column names for one step of `task`, as a trace or a table wants them:
+/// every observation value by input name and axis (`object_position_x`),
+/// every goal value, then the controller's output (`output_dx` … and
+/// `output_dfinger` when the fingers are free).
+///
+/// ```
+/// use lingo::envs::panda::{binding::columns, task::Task};
+/// let c = columns(Task::Reach);
+/// assert_eq!(&c[..3], ["gripper_position_x", "gripper_position_y", "gripper_position_z"]);
+/// assert_eq!(c.last().unwrap(), "output_dz");
+/// ```
+pub fn columns(task: Task) -> Vec<String> {
+    let fields = layout(task);
+    let named = |f: &Field| -> Vec<String> {
+        match f.len {
+            1 => vec![f.name.clone()],
+            _ => ["x", "y", "z"]
+                .iter()
+                .take(f.len)
+                .map(|axis| format!("{}_{axis}", f.name))
+                .collect(),
+        }
+    };
+    let mut out: Vec<String> = fields
+        .iter()
+        .filter(|f| !f.from_goal)
+        .flat_map(named)
+        .collect();
+    out.extend(fields.iter().filter(|f| f.from_goal).flat_map(named));
+    out.extend(["output_dx", "output_dy", "output_dz"].map(String::from));
+    if task.gripper_free() {
+        out.push("output_dfinger".into());
+    }
+    out
+}
+
+/// What `on_step` sees after each step: the step, the controller's output
+/// that chose it, and the env action that output became.
+#[derive(Clone, Copy, Debug)]
+pub struct StepRecord<'a> {
+    /// The step's result.
+    pub step: &'a super::env::Step,
+    /// What the controller returned (metres).
+    pub output: &'a [f64],
+    /// The normalised, clipped env action.
+    pub action: &'a [f64],
 }
 
 /// The env action for a controller output: displacement / 0.05 m and, as
@@ -178,7 +265,7 @@ pub fn run_episode(
     c: &mut crate::runtime::Controller,
     env: &mut super::env::PandaEnv,
     seed: u64,
-    on_step: impl FnMut(&Observation, Option<&super::env::Step>),
+    on_step: impl FnMut(&Observation, Option<StepRecord<'_>>),
 ) -> Result<Episode, EpisodeError> {
     let (obs, _) = env.reset(Some(seed));
     run_from(c, env, obs, on_step)
@@ -190,7 +277,7 @@ pub fn run_from(
     c: &mut crate::runtime::Controller,
     env: &mut super::env::PandaEnv,
     mut obs: Observation,
-    mut on_step: impl FnMut(&Observation, Option<&super::env::Step>),
+    mut on_step: impl FnMut(&Observation, Option<StepRecord<'_>>),
 ) -> Result<Episode, EpisodeError> {
     let task = env.task();
     let mut inputs = c.inputs();
@@ -205,11 +292,19 @@ pub fn run_from(
             .fill(&obs.observation, &obs.desired_goal, &mut inputs)
             .and_then(|_| c.act(&inputs, &mut out))
             .map_err(|error| EpisodeError::Controller { step, error })?;
+        let action = to_action(task, &out);
         let s = env
-            .step(&to_action(task, &out))
+            .step(&action)
             .map_err(|error| EpisodeError::Env { step, error })?;
         ret += s.reward;
-        on_step(&s.obs, Some(&s));
+        on_step(
+            &s.obs,
+            Some(StepRecord {
+                step: &s,
+                output: &out,
+                action: &action,
+            }),
+        );
         if s.terminated || s.truncated {
             return Ok(Episode {
                 success: s.info.is_success,

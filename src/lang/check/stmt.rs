@@ -465,8 +465,12 @@ impl<'a> Checker<'a> {
             init,
             format!("`{name}` starts as `{written}`, which a local cannot hold"),
         )
-        .with_label("no value")
-        .with_secondary(rhs.span, format!("first assigned a `{}` here", rhs.ty));
+        .with_label("no value");
+        // An assignment whose value has its own error says nothing of the
+        // type yet; the zero is offered once that error is fixed.
+        if rhs.ty != Ty::Error {
+            d = d.with_secondary(rhs.span, format!("first assigned a `{}` here", rhs.ty));
+        }
         match zero_of(rhs.ty) {
             Some(zero) => {
                 cx.locals[id.0 as usize].ty = rhs.ty;
