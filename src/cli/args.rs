@@ -55,6 +55,10 @@ pub struct Global {
     /// Colour diagnostics (auto: on a terminal, unless NO_COLOR is set).
     #[arg(long, value_enum, global = true, default_value_t = Color::Auto)]
     pub color: Color,
+    /// In an answer with several complete programs, take its N-th fenced
+    /// block (1-based) instead of refusing to choose.
+    #[arg(long, global = true, value_name = "N")]
+    pub block: Option<usize>,
 }
 
 /// The subcommands.
@@ -259,7 +263,10 @@ pub enum Command {
     /// Ask a language model for a program, check it and repair it.
     ///
     /// With no endpoint configured, answers are replayed from the bundled
-    /// transcripts. Writes the program and a transcript beside it.
+    /// transcripts. Writes the program and a transcript beside it, and
+    /// never replaces either without `--force`; a run that ends without a
+    /// valid program writes its transcript as `NAME.failed.transcript.json`
+    /// and leaves an earlier program and its transcript as they were.
     /// Exit status 0 for a valid program, 1 when it still has errors after
     /// the repair rounds, 2 for usage and configuration errors, 3 when the
     /// model's server fails.
@@ -307,6 +314,9 @@ pub enum Generate {
         /// Where to write the program (default: a .rhai file named after the task).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// Replace an existing program and transcript at `--out`.
+        #[arg(long)]
+        force: bool,
         #[command(flatten)]
         llm: LlmArgs,
     },
@@ -327,6 +337,9 @@ pub enum Generate {
         /// Where to write the program (default: a .rhai file named after the instruction).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// Replace an existing program and transcript at `--out`.
+        #[arg(long)]
+        force: bool,
         #[command(flatten)]
         llm: LlmArgs,
     },

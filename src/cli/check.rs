@@ -23,7 +23,7 @@ struct Checked {
 
 fn check_file(path: &Path, schema: &Schema) -> Result<Checked> {
     let text = super::read_text(path)?;
-    let mut c = lingo::runtime::check_answer(&text, schema);
+    let mut c = lingo::runtime::check_answer_from(&text, schema, super::output::block());
     super::suggest_schemas(&c.program, &mut c.result.diagnostics);
     // Show only the start of an oversized file: the renderer prints whole lines.
     let text = if text.len() > lingo::runtime::MAX_ANSWER_BYTES {

@@ -110,7 +110,7 @@ pub fn report(t: &Transcript, from: usize) {
 
 pub fn run(what: Generate) -> Result<ExitCode> {
     let prompts = Prompts::bundled()?;
-    let (pipeline, task, out, llm, stem) = match &what {
+    let (pipeline, task, out, llm, stem, force) = match &what {
         Generate::Controller {
             env,
             task,
@@ -118,6 +118,7 @@ pub fn run(what: Generate) -> Result<ExitCode> {
             feedback,
             template_from,
             out,
+            force,
             llm,
         } => {
             let mut req = match schema {
@@ -143,6 +144,7 @@ pub fn run(what: Generate) -> Result<ExitCode> {
                 out,
                 llm,
                 stem,
+                *force,
             )
         }
         Generate::Reward {
@@ -151,6 +153,7 @@ pub fn run(what: Generate) -> Result<ExitCode> {
             coder_only,
             baseline,
             out,
+            force,
             llm,
         } => {
             let req = RewardRequest {
@@ -160,13 +163,29 @@ pub fn run(what: Generate) -> Result<ExitCode> {
                 baseline: *baseline,
             };
             let stem = file_stem(instruction);
-            ("reward", Request::Reward(Box::new(req)), out, llm, stem)
+            (
+                "reward",
+                Request::Reward(Box::new(req)),
+                out,
+                llm,
+                stem,
+                *force,
+            )
         }
     };
-    let (provider, settings) = provider(llm)?;
     let out = out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{stem}.rhai")));
+    let tpath = transcript_path(&out);
+    if !force {
+        if let Some(p) = [&out, &tpath].into_iter().find(|p| p.exists()) {
+            anyhow::bail!(
+                "{} exists; pass --force to replace it, or --out another file",
+                p.display()
+            );
+        }
+    }
+    let (provider, settings) = provider(llm)?;
     let task_json = match &task {
         Request::Controller(r) => r.to_json(),
         Request::Reward(r) => r.to_json(),
@@ -185,10 +204,16 @@ pub fn run(what: Generate) -> Result<ExitCode> {
         }
     };
     report(&transcript, 0);
-    let tpath = transcript_path(&out);
-    // The transcript is kept whatever happened: it is the audit trail.
+    // The transcript is kept whatever happened: it is the audit trail. A
+    // failed run's goes beside, so a good program keeps its own.
+    let succeeded = result.as_ref().is_ok_and(|r| r.ok);
+    let tpath = if succeeded {
+        tpath
+    } else {
+        out.with_extension("failed.transcript.json")
+    };
     transcript.save(&tpath)?;
-    eprintln!(
+    super::output::note!(
         "  usage: {} prompt + {} completion tokens; transcript: {}",
         transcript.usage.prompt_tokens,
         transcript.usage.completion_tokens,
@@ -206,13 +231,13 @@ enum Request {
 fn finish(r: Repaired, out: &Path) -> Result<ExitCode> {
     if !r.ok {
         eprintln!("{}", r.diagnostics);
-        eprintln!(
-            "error: the program still has {} error(s) after {} repair round(s); nothing written to {}",
+        return Err(super::Rejected(format!(
+            "{} error(s) left after {} repair round(s); nothing written to {}",
             r.errors,
             r.rounds,
             out.display()
-        );
-        return Ok(ExitCode::from(1));
+        ))
+        .into());
     }
     lingo::llm::write_atomically(out, r.program.as_bytes())
         .with_context(|| format!("writing {}", out.display()))?;

@@ -335,7 +335,7 @@ pub fn checked_program(path: &Path, schema: &Schema) -> Result<CheckedProgram> {
 
 /// [`checked_program`] on text already read, named `name` in diagnostics.
 pub fn checked_source(name: &str, text: &str, schema: &Schema) -> Result<CheckedProgram> {
-    let mut checked = lingo::runtime::check_answer(text, schema);
+    let mut checked = lingo::runtime::check_answer_from(text, schema, output::block());
     suggest_schemas(&checked.program, &mut checked.result.diagnostics);
     let Some(program) = checked.result.program.clone() else {
         lingo::lang::diagnostic::render_human(

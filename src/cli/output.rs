@@ -33,6 +33,11 @@ pub fn verbose() -> bool {
     settings().verbose
 }
 
+/// The answer block `--block N` asks for.
+pub fn block() -> Option<usize> {
+    settings().block
+}
+
 /// Whether to colour what goes to stdout (`true`) or stderr (`false`).
 /// `--color always|never` decides; `auto` colours a terminal unless
 /// `NO_COLOR` is set to anything non-empty (<https://no-color.org>).

@@ -191,11 +191,41 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
         )
         .with_label("a second, different program")
         .with_secondary(all[first].content, "the first program")
-        .with_help("put the complete program in one fenced block");
+        .with_help("put the complete program in one fenced block, or take one with `--block N`");
         d.notes
             .push(format!("program blocks start at {}", lines.join(", ")));
         return Err(Box::new(d));
     };
+    Ok(taken(answer, &all, chosen, "program from"))
+}
+
+/// The `n`-th fenced block of `answer` (1-based), whatever it holds: how a
+/// person picks one of several complete programs in an answer
+/// (`--block N` on the command line).
+///
+/// ```
+/// let answer = "First:\n```rhai\nlet a = 1;\n```\nOr:\n```rhai\nlet b = 2;\n```\n";
+/// let e = lingo::lang::extract::extract_block(answer, 2).unwrap();
+/// assert_eq!(&answer[e.span.range()], "let b = 2;\n");
+/// assert!(lingo::lang::extract::extract_block(answer, 3).is_err());
+/// ```
+pub fn extract_block(answer: &str, n: usize) -> Result<Extracted, Box<Diagnostic>> {
+    let all = blocks(answer);
+    match n.checked_sub(1).filter(|&i| i < all.len()) {
+        Some(i) => Ok(taken(answer, &all, i, "block chosen:")),
+        None => Err(Box::new(no_code(
+            answer,
+            &format!(
+                "--block {n}: the answer has {} fenced block{}",
+                all.len(),
+                if all.len() == 1 { "" } else { "s" }
+            ),
+        ))),
+    }
+}
+
+/// Block `chosen` of `all` as the extraction, with its note and warnings.
+fn taken(answer: &str, all: &[Block], chosen: usize, how: &str) -> Extracted {
     let block = &all[chosen];
     let mut warnings = Vec::new();
     if !block.closed {
@@ -214,18 +244,18 @@ pub fn extract(answer: &str, want: Want<'_>) -> Result<Extracted, Box<Diagnostic
         format!("```{}", block.tag)
     };
     let note = format!(
-        "program from block {} of {} ({tag}, line {})",
+        "{how} block {} of {} ({tag}, line {})",
         chosen + 1,
         all.len(),
         block.line
     );
-    Ok(Extracted {
+    Extracted {
         span: block.content,
         block: Some(chosen),
         blocks: all.len(),
         note,
         warnings,
-    })
+    }
 }
 
 /// The candidate whose text contains every other's, the first of them if

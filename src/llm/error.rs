@@ -93,7 +93,7 @@ pub enum LlmError {
     #[error("the model's answer was withheld by a content filter or refused: {0}")]
     ContentFilter(String),
     /// The replay provider has no recording for this request.
-    #[error("no recorded response matches this request (key {key}); {hint}")]
+    #[error("no recorded response matches this request (key {key})\n{hint}")]
     NoRecording {
         /// The request's replay key.
         key: String,

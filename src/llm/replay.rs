@@ -46,10 +46,45 @@ impl ReplayProvider {
         }
         let label = t.task.get("label").and_then(|l| l.as_str());
         let label = label.map_or_else(|| t.task.to_string(), str::to_string);
-        // Long task descriptions are cut: the hint names, it does not quote.
-        let short: String = label.chars().take(48).collect();
-        let ellipsis = if short.len() < label.len() { "…" } else { "" };
-        self.covers.push(format!("\"{short}{ellipsis}\""));
+        self.covers.push(label);
+    }
+
+    /// The recorded conversations most like `request`, best first, at
+    /// most `n`: each word of a label counts twice when the request's last
+    /// message has it (an instruction's own words) and once when any
+    /// message does (a robot's part names in its prompt).
+    fn closest(&self, request: &ChatRequest, n: usize) -> Vec<String> {
+        let words = |t: &str| -> Vec<String> {
+            t.split(|c: char| !c.is_alphanumeric())
+                .filter(|w| w.len() > 3)
+                .map(str::to_lowercase)
+                .collect()
+        };
+        let all: std::collections::HashSet<String> = request
+            .messages
+            .iter()
+            .flat_map(|m| words(&m.content))
+            .collect();
+        let last: std::collections::HashSet<String> = request
+            .messages
+            .last()
+            .map(|m| words(&m.content).into_iter().collect())
+            .unwrap_or_default();
+        let mut labels = self.covers.clone();
+        labels.sort();
+        labels.dedup();
+        let mut scored: Vec<(usize, String)> = labels
+            .into_iter()
+            .map(|l| {
+                let score = words(&l)
+                    .iter()
+                    .map(|w| 2 * usize::from(last.contains(w)) + usize::from(all.contains(w)))
+                    .sum();
+                (score, l)
+            })
+            .collect();
+        scored.sort_by(|a, b| b.0.cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
+        scored.into_iter().take(n).map(|(_, l)| l).collect()
     }
 
     /// The transcripts bundled with lingo.
@@ -86,14 +121,24 @@ impl Provider for ReplayProvider {
     fn complete(&self, request: &ChatRequest) -> Result<ChatResponse, LlmError> {
         let key = request.replay_key();
         self.answers.get(&key).cloned().ok_or_else(|| {
-            let mut covers = self.covers.clone();
-            covers.sort();
-            covers.dedup();
+            let closest = self.closest(request, CLOSEST_SHOWN);
+            let recorded = if closest.is_empty() {
+                "no conversation is recorded".to_string()
+            } else {
+                format!(
+                    "replay answers only the {} recorded conversations; the closest:\n{}",
+                    self.covers.len(),
+                    closest
+                        .iter()
+                        .map(|l| format!("  {}", short(l)))
+                        .collect::<Vec<_>>()
+                        .join("\n")
+                )
+            };
             LlmError::NoRecording {
                 key: key[..12].to_string(),
                 hint: format!(
-                    "replay answers only the recorded conversations ({}); to ask a live model set OPENAI_BASE_URL (and OPENAI_API_KEY) or pass --config FILE",
-                    if covers.is_empty() { "none loaded".to_string() } else { covers.join("; ") }
+                    "{recorded}\nto ask a live model set OPENAI_BASE_URL (and OPENAI_API_KEY) or pass --config FILE"
                 ),
             }
         })
@@ -101,6 +146,19 @@ impl Provider for ReplayProvider {
 
     fn describe(&self) -> String {
         "replay of recorded transcripts".to_string()
+    }
+}
+
+/// Recorded conversations named when a request has no recording.
+const CLOSEST_SHOWN: usize = 5;
+
+/// A label cut to one short line: the hint names, it does not quote.
+fn short(label: &str) -> String {
+    let cut: String = label.chars().take(72).collect();
+    if cut.len() < label.len() {
+        format!("{cut}…")
+    } else {
+        cut
     }
 }
 

@@ -38,6 +38,16 @@ pub fn extract_program<'t>(
     answer: &'t str,
     schema: &Schema,
 ) -> Result<(&'t str, extract::Extracted), RuntimeError> {
+    extract_program_from(answer, schema, None)
+}
+
+/// [`extract_program`], or with `block: Some(n)` the answer's `n`-th
+/// fenced block (1-based) as chosen by a person.
+pub fn extract_program_from<'t>(
+    answer: &'t str,
+    schema: &Schema,
+    block: Option<usize>,
+) -> Result<(&'t str, extract::Extracted), RuntimeError> {
     if answer.len() > MAX_ANSWER_BYTES {
         let d = Diagnostic::error(
             Code::SourceLimit,
@@ -56,7 +66,11 @@ pub fn extract_program<'t>(
         ProgramKind::Controller { entry, .. } => Want::Controller(entry),
         ProgramKind::Reward => Want::Reward(&api),
     };
-    let e = extract::extract(answer, want).map_err(RuntimeError::Extract)?;
+    let e = match block {
+        Some(n) => extract::extract_block(answer, n),
+        None => extract::extract(answer, want),
+    }
+    .map_err(RuntimeError::Extract)?;
     Ok((&answer[e.span.range()], e))
 }
 
@@ -85,7 +99,13 @@ pub struct AnswerCheck {
 /// assert_eq!(c.offset, 14);
 /// ```
 pub fn check_answer(answer: &str, schema: &Schema) -> AnswerCheck {
-    match extract_program(answer, schema) {
+    check_answer_from(answer, schema, None)
+}
+
+/// [`check_answer`] on the answer's `n`-th fenced block when `block` is
+/// `Some(n)` (see [`extract_program_from`]).
+pub fn check_answer_from(answer: &str, schema: &Schema, block: Option<usize>) -> AnswerCheck {
+    match extract_program_from(answer, schema, block) {
         Ok((program, e)) => {
             let mut result = crate::lang::check_source(program, schema);
             result.diagnostics = result

@@ -314,3 +314,41 @@ fn mpc_takes_a_task_alone_and_names_a_misspelt_one() {
     assert!(out_dir.join("trajectory.csv").is_file());
     std::fs::remove_dir_all(&out_dir).ok();
 }
+
+#[test]
+fn block_chooses_one_of_two_complete_programs() {
+    let two = repo("tests/corpus/invalid/panda-pick-and-place/E0002-two-versions.md");
+    let refused = lingo(&["check", &two, "--schema", "panda-pick-and-place"]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(text(&refused.stderr).contains("--block N"));
+    let second = lingo(&[
+        "check",
+        &two,
+        "--schema",
+        "panda-pick-and-place",
+        "--block",
+        "2",
+    ]);
+    assert_eq!(second.status.code(), Some(0), "{}", text(&second.stderr));
+    let run = lingo(&[
+        "run",
+        &two,
+        "--env",
+        "PandaPickAndPlace",
+        "--episodes",
+        "1",
+        "--block",
+        "1",
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let none = lingo(&[
+        "check",
+        &two,
+        "--schema",
+        "panda-pick-and-place",
+        "--block",
+        "3",
+    ]);
+    assert_eq!(none.status.code(), Some(1));
+    assert!(text(&none.stderr).contains("has 2 fenced blocks"));
+}

@@ -108,8 +108,9 @@ fn generate_without_a_recording_explains_how_to_use_a_model() {
     assert!(stderr.contains("OPENAI_BASE_URL"), "{stderr}");
     assert!(!dir.join("juggle_three_apples.rhai").exists());
     assert!(
-        dir.join("juggle_three_apples.transcript.json").exists(),
-        "the audit trail is kept"
+        dir.join("juggle_three_apples.failed.transcript.json")
+            .exists(),
+        "the audit trail is kept, named as a failed run's"
     );
     let out = lingo()
         .args(["generate", "controller", "--env", "PandaFly"])
@@ -280,5 +281,57 @@ fn an_unreachable_server_exits_with_the_failure_status() {
     let out = generate("bad.toml");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("must start with http://"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn generate_never_replaces_a_program_without_force_and_a_failed_run_keeps_the_good_one() {
+    let dir = temp_dir("gen-force");
+    let run = |extra: &[&str]| {
+        lingo()
+            .args([
+                "generate",
+                "reward",
+                "--robot",
+                "quadruped",
+                "--out",
+                "pose.rhai",
+            ])
+            .args(extra)
+            .current_dir(&dir)
+            .output()
+            .unwrap()
+    };
+    let first = run(&["--instruction", "Sit down"]);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let program = std::fs::read_to_string(dir.join("pose.rhai")).unwrap();
+    let transcript = std::fs::read_to_string(dir.join("pose.transcript.json")).unwrap();
+
+    let again = run(&["--instruction", "Sit down"]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("pass --force"));
+
+    // No recording answers this instruction: the run fails, its transcript
+    // goes beside, and the good pair is left as it was.
+    let failed = run(&["--instruction", "Juggle three balls", "--force"]);
+    assert_ne!(failed.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&failed.stderr);
+    assert!(stderr.contains("the closest:\n  quadruped: "), "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("pose.rhai")).unwrap(),
+        program
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("pose.transcript.json")).unwrap(),
+        transcript
+    );
+    assert!(dir.join("pose.failed.transcript.json").is_file());
+
+    let forced = run(&["--instruction", "Sit down", "--force"]);
+    assert!(forced.status.success());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -3,4 +3,5 @@
 mod commands;
 mod consistency;
 mod generate;
+mod readme;
 mod train;

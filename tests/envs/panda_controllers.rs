@@ -94,14 +94,15 @@ fn lingo_run_reports_rates_traces_and_controller_errors() {
         "{}",
         String::from_utf8_lossy(&out2.stderr)
     );
-    assert!(String::from_utf8_lossy(&out2.stdout).contains("paths of 2 episode(s) drawn"));
+    assert!(String::from_utf8_lossy(&out2.stderr).contains("paths of 2 episode(s) drawn"));
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
     let csv = std::fs::read_to_string(&trace).unwrap();
     assert!(csv.lines().count() > 3);
-    assert!(csv.lines().nth(1).unwrap().starts_with("0,1,"));
+    // Columns: episode, seed, step, ...
+    assert!(csv.lines().nth(1).unwrap().starts_with("0,0,1,"));
 
     // A controller that produces NaN: each episode ends with the step and
-    // the error, and the run goes on.
+    // the error, the run goes on, and its exit status says it failed.
     let bad = dir.join("nan.rhai");
     std::fs::write(&bad, "fn controller(gripper_position, target_position) {\n    let d = target_position - gripper_position;\n    d / (norm(d) - norm(d))\n}\n").unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_lingo"))
@@ -112,18 +113,19 @@ fn lingo_run_reports_rates_traces_and_controller_errors() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stderr}");
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(
-        stderr.contains("episode 0, step 0: controller error"),
+        stderr.contains("episode 0 (seed 0), step 0: controller error"),
         "{stderr}"
     );
-    assert!(stderr.contains("episode 1, step 0"), "{stderr}");
+    assert!(stderr.contains("episode 1 (seed 1), step 0"), "{stderr}");
     assert!(
         stdout.contains("2 episode(s) ended by an error"),
         "{stdout}"
     );
 
-    // A program that does not check is refused with its diagnostics.
+    // A program that does not check is refused with its diagnostics (status
+    // 1, as `lingo check` gives it).
     std::fs::write(&bad, "fn controller(gripper_position) { None }\n").unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_lingo"))
         .args(["run"])
@@ -131,7 +133,7 @@ fn lingo_run_reports_rates_traces_and_controller_errors() {
         .args(["--env", "PandaReach"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("E0112"));
     let _ = std::fs::remove_dir_all(&dir);
 }
