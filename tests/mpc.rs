@@ -242,8 +242,19 @@ fn frames_of_a_run_come_from_the_robot_camera() {
     let sheet = dir.join("sheet.png");
     video::write_contact_sheet(&frames, 2, &sheet).unwrap();
     let written = image::open(&sheet).unwrap();
-    // Two frames side by side, each with a 24-pixel strip for its time.
-    assert_eq!((written.width(), written.height()), (320, 120 + 24));
+    // Two frames to a row, each with a 24-pixel strip for its time.
+    let rows = frames.pixels.len().div_ceil(2) as u32;
+    assert_eq!(
+        (written.width(), written.height()),
+        (320, rows * (120 + 24))
+    );
+    // The strip under the first frame holds its time in black text.
+    let rgb = written.to_rgb8();
+    let inked = (120..144)
+        .flat_map(|y| (0..160).map(move |x| (x, y)))
+        .filter(|&(x, y)| rgb.get_pixel(x, y).0 == [0, 0, 0])
+        .count();
+    assert!(inked > 40, "only {inked} text pixels under the first frame");
     std::fs::remove_dir_all(&dir).ok();
 
     let too_big = VideoSettings {

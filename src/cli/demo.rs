@@ -262,7 +262,12 @@ fn panda_episodes() -> Result<usize> {
     const EPISODES: u64 = 5;
     println!("\nPanda tasks on rapier, {EPISODES} seeded episodes per controller:");
     let mut failures = 0;
-    for (name, schema_name, src) in CONTROLLERS.iter().filter(|c| c.1.starts_with("panda-")) {
+    let panda: Vec<_> = CONTROLLERS
+        .iter()
+        .filter(|c| c.1.starts_with("panda-"))
+        .collect();
+    let bar = super::output::bar(panda.len() as u64 * EPISODES, "episodes");
+    for (name, schema_name, src) in panda {
         let task = lingo::envs::panda::task::TASKS
             .into_iter()
             .find(|t| t.schema_name() == *schema_name)
@@ -278,17 +283,21 @@ fn panda_episodes() -> Result<usize> {
                     steps += e.steps;
                 }
                 Err(e) => {
-                    println!("  {name}: episode {seed}, {e}");
+                    bar.suspend(|| println!("  {name}: episode {seed}, {e}"));
                     failures += 1;
                 }
             }
+            bar.inc(1);
         }
-        println!(
-            "  {name} on {}: {successes}/{EPISODES} solved, {:.1} steps per episode",
-            Task::env_name(task),
-            steps as f64 / EPISODES as f64
-        );
+        bar.suspend(|| {
+            println!(
+                "  {name} on {}: {successes}/{EPISODES} solved, {:.1} steps per episode",
+                Task::env_name(task),
+                steps as f64 / EPISODES as f64
+            )
+        });
     }
+    bar.finish_and_clear();
     Ok(failures)
 }
 
@@ -317,10 +326,13 @@ fn guided_learning() -> Result<()> {
     cfg.eval_every = 1000;
     cfg.eval_episodes = 10;
     cfg.checkpoint_every = 0;
+    let bar = super::output::bar(cfg.steps, "steps of RLingua-plus");
     let mut t = Trainer::new(cfg, &env)?;
-    t.run(&mut env, Some(&mut teacher), &mut |_, _| {
+    t.run(&mut env, Some(&mut teacher), &mut |t, _| {
+        bar.set_position(t.env_steps());
         std::ops::ControlFlow::Continue(())
     })?;
+    bar.finish_and_clear();
     let h = t.history();
     let (first, last) = (&h[0], &h[h.len() - 1]);
     println!(
@@ -354,29 +366,38 @@ fn planned_motions() -> Result<usize> {
         "\nReward programs under model-predictive control (MuJoCo 3.17.0, predictive sampling):"
     );
     let mut failures = 0;
-    for &(kind, task, src) in RUNS {
+    const SECONDS: f64 = 2.0;
+    // Tenths of a simulated second.
+    let bar = super::output::bar(RUNS.len() as u64 * 20, "× 0.1 s planned");
+    for (k, &(kind, task, src)) in RUNS.iter().enumerate() {
         let robot = kind.simulation();
         let task = tasks::task(task).expect("a bundled task");
         let plans = RewardProgram::compile(src, &robot.schema())?.run()?.plans;
         let (traj, stats) = run_programs(
             robot,
             &plans,
-            Some(2.0),
+            Some(SECONDS),
             &PlannerSettings::for_task(task)?,
             0,
-            |_| std::ops::ControlFlow::Continue(()),
+            |t| {
+                bar.set_position(k as u64 * 20 + (t * 10.0) as u64);
+                std::ops::ControlFlow::Continue(())
+            },
         )?;
         let v = task.check(&traj)?;
-        println!(
-            "  {} on the {}: {} ({:.1} s simulated, real-time factor {:.2}) -> {}",
-            task.example,
-            robot.name(),
-            v.measured,
-            stats.simulated,
-            stats.real_time_factor(),
-            if v.success { "success" } else { "FAILED" }
-        );
+        bar.suspend(|| {
+            println!(
+                "  {} on the {}: {} ({:.1} s simulated, real-time factor {:.2}) -> {}",
+                task.example,
+                robot.name(),
+                v.measured,
+                stats.simulated,
+                stats.real_time_factor(),
+                if v.success { "success" } else { "FAILED" }
+            )
+        });
         failures += usize::from(!v.success);
     }
+    bar.finish_and_clear();
     Ok(failures)
 }

@@ -5,7 +5,6 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use super::args::{AlgoArg, Format, TrainArgs, TrainKnobs};
@@ -385,13 +384,7 @@ fn run_one(
 ) -> Result<Stopped> {
     super::interrupt::install();
     let ckpt = out.join(CHECKPOINT);
-    let bar = ProgressBar::new(t.config().steps);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:30} {pos}/{len} steps {per_sec} {msg} [{elapsed}<{eta}]",
-        )
-        .expect("a valid template"),
-    );
+    let bar = super::output::bar(t.config().steps, "steps");
     bar.set_position(t.env_steps());
     let mut failure = None;
     let mut reported_errors = t.counters().controller_errors;

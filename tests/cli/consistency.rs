@@ -352,3 +352,48 @@ fn block_chooses_one_of_two_complete_programs() {
     assert_eq!(none.status.code(), Some(1));
     assert!(text(&none.stderr).contains("has 2 fenced blocks"));
 }
+
+#[test]
+fn verbose_adds_each_episode_and_ctrl_c_in_mpc_writes_what_was_simulated() {
+    let run = lingo(&[
+        "run",
+        &repo("examples/controllers/reach.rhai"),
+        "--env",
+        "PandaReach",
+        "--episodes",
+        "3",
+        "--verbose",
+    ]);
+    assert!(
+        text(&run.stderr).contains("episode 2 (seed 2): success"),
+        "{}",
+        text(&run.stderr)
+    );
+
+    let out_dir = std::env::temp_dir().join(format!("lingo-mpc-interrupt-{}", std::process::id()));
+    let child = Command::new(env!("CARGO_BIN_EXE_lingo"))
+        .args(["mpc", "--robot", "quadruped", "--reward"])
+        .arg(repo("examples/rewards/quadruped_sit_down.rhai"))
+        .args(["--seconds", "600", "--out", out_dir.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Planning is under way once the run has had a few seconds.
+    std::thread::sleep(std::time::Duration::from_secs(4));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("interrupted at"),
+        "{}",
+        text(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(out_dir.join("trajectory.csv")).unwrap();
+    assert!(csv.lines().count() > 2, "{csv}");
+    std::fs::remove_dir_all(&out_dir).ok();
+}

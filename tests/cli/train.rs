@@ -243,3 +243,87 @@ fn ctrl_c_saves_a_checkpoint_that_resumes() {
         String::from_utf8_lossy(&eval.stderr)
     );
 }
+
+#[test]
+fn resume_needs_only_the_run_and_says_which_flags_it_ignores() {
+    let dir = run_dir("resume-notes");
+    let out = dir.display().to_string();
+    let overlay = dir.with_extension("overlay.toml");
+    std::fs::write(&overlay, "[td3]\nbatch_size = 32\n").unwrap();
+    let mut args = vec![
+        "train",
+        "--env",
+        "PandaReach",
+        "--steps",
+        "200",
+        "--learning-rate",
+        "0.0005",
+        "--buffer-size",
+        "5000",
+        "--config",
+        overlay.to_str().unwrap(),
+        "--out",
+        &out,
+    ];
+    args.extend(SMALL);
+    let first = lingo(&args);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let meta = std::fs::read_to_string(dir.join("run.toml")).unwrap();
+    for setting in [
+        "batch_size = 32",
+        "learning_rate = 0.0005",
+        "buffer_size = 5000",
+    ] {
+        assert!(meta.contains(setting), "{setting} not in run.toml:\n{meta}");
+    }
+
+    let resumed = lingo(&[
+        "train",
+        "--out",
+        &out,
+        "--resume",
+        "--steps",
+        "300",
+        "--seed",
+        "9",
+        "--eval-every",
+        "50",
+    ]);
+    let stderr = String::from_utf8_lossy(&resumed.stderr);
+    assert!(resumed.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("resuming the td3 run on PandaReach") && stderr.contains("at step 200"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("applying --steps"), "{stderr}");
+    assert!(stderr.contains("ignoring --seed, --eval-every"), "{stderr}");
+    let other = lingo(&["train", "--out", &out, "--resume", "--env", "PandaPush"]);
+    assert_eq!(other.status.code(), Some(2));
+
+    // eval: the run directory, a seed, JSON.
+    let a = lingo(&[
+        "eval",
+        "--checkpoint",
+        &out,
+        "--episodes",
+        "2",
+        "--seed",
+        "5",
+        "--format",
+        "json",
+    ]);
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&a.stdout).expect("JSON");
+    assert_eq!(
+        (v["first_seed"].as_u64(), v["env_steps"].as_u64()),
+        (Some(5), Some(300))
+    );
+    let missing = lingo(&["eval", "--checkpoint", "/nonexistent/run.ckpt"]);
+    let err = String::from_utf8_lossy(&missing.stderr);
+    assert_eq!(err.matches("No such file").count(), 1, "said once: {err}");
+    let _ = std::fs::remove_file(&overlay);
+}
