@@ -217,6 +217,20 @@ pub struct XAxis<'a> {
     pub integer: bool,
 }
 
+/// The panels worth drawing: those with at least one finite point (a
+/// panel of NaN losses before the first update is left out, not drawn
+/// empty).
+fn shown(panels: &[Panel]) -> Vec<&Panel> {
+    panels
+        .iter()
+        .filter(|p| {
+            p.series
+                .iter()
+                .any(|(_, pts)| pts.iter().any(|(_, v)| v.is_finite()))
+        })
+        .collect()
+}
+
 /// Width of the legend column beside each time-series panel: a reward
 /// term's name is up to about 30 characters at 13 px.
 const LEGEND_WIDTH: u32 = 240;
@@ -225,14 +239,7 @@ const LEGEND_WIDTH: u32 = 240;
 /// `lingo train`). Panels with no series are left out.
 pub fn draw_time_series(path: &Path, title: &str, x: &XAxis, panels: &[Panel]) -> Result<bool> {
     let labelled = font();
-    let panels: Vec<&Panel> = panels
-        .iter()
-        .filter(|p| {
-            p.series
-                .iter()
-                .any(|(_, pts)| pts.iter().any(|(_, v)| v.is_finite()))
-        })
-        .collect();
+    let panels = shown(panels);
     let height = 40 + 260 * panels.len().max(1) as u32;
     let root = BitMapBackend::new(path, (1100, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
@@ -391,4 +398,31 @@ fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosit
         .border_style(BLACK)
         .draw()
         .map_err(|e| anyhow!("{e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn panels_without_a_finite_point_are_left_out() {
+        let panel = |title: &str, v: f64| Panel {
+            title: title.into(),
+            series: vec![("s".into(), vec![(0.0, v), (1.0, v)])],
+        };
+        let empty = Panel {
+            title: "no series".into(),
+            series: Vec::new(),
+        };
+        let panels = [panel("kept", 1.0), panel("all NaN", f64::NAN), empty];
+        let titles: Vec<&str> = shown(&panels).iter().map(|p| p.title.as_str()).collect();
+        assert_eq!(titles, ["kept"]);
+    }
+
+    #[test]
+    fn fitted_ranges_pad_the_data() {
+        let (lo, hi) = fitted([0.1, 0.3].into_iter());
+        assert!(lo < 0.1 && lo > 0.05 && hi > 0.3 && hi < 0.35, "{lo} {hi}");
+        assert_eq!(fitted(std::iter::empty()), (-0.3, 0.3));
+    }
 }

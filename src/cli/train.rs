@@ -482,38 +482,7 @@ fn write_metrics(out: &Path, history: &[EvalPoint]) -> Result<()> {
 }
 
 fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
-    let h = t.history();
-    let series = |name: &str, f: fn(&EvalPoint) -> f64| {
-        (
-            name.to_string(),
-            h.iter().map(|p| (p.step as f64, f(p))).collect::<Vec<_>>(),
-        )
-    };
-    // TD3 has no controller: no p_LLM and no imitation loss to draw.
-    let learns_from_controller = !matches!(t.config().algo, lingo::rl::config::Algo::Td3);
-    let mut success = vec![
-        series("evaluation", |p| p.success),
-        series("training (last 100 episodes)", |p| p.train_success),
-    ];
-    let mut losses = vec![series("critic", |p| p.critic_loss)];
-    if learns_from_controller {
-        success.push(series("p_llm", |p| p.p_llm));
-        losses.push(series("imitation", |p| p.imitation_loss));
-    }
-    let panels = [
-        Panel {
-            title: "success".into(),
-            series: success,
-        },
-        Panel {
-            title: "mean Q1 on training batches".into(),
-            series: vec![series("Q1", |p| p.mean_q)],
-        },
-        Panel {
-            title: "losses".into(),
-            series: losses,
-        },
-    ];
+    let panels = curve_panels(t.history(), t.config().algo);
     let title = format!(
         "lingo train: {} on {}, seed {}",
         t.config().algo.name(),
@@ -526,6 +495,40 @@ fn draw_curve(path: &Path, t: &Trainer) -> Result<()> {
     };
     draw_time_series(path, &title, &x, &panels)?;
     Ok(())
+}
+
+/// The learning curve's panels for a run of `algo`: TD3 has no
+/// controller, so no p_LLM and no imitation loss are drawn for it.
+fn curve_panels(h: &[EvalPoint], algo: Algo) -> Vec<Panel> {
+    let series = |name: &str, f: fn(&EvalPoint) -> f64| {
+        (
+            name.to_string(),
+            h.iter().map(|p| (p.step as f64, f(p))).collect::<Vec<_>>(),
+        )
+    };
+    let mut success = vec![
+        series("evaluation", |p| p.success),
+        series("training (last 100 episodes)", |p| p.train_success),
+    ];
+    let mut losses = vec![series("critic", |p| p.critic_loss)];
+    if algo != Algo::Td3 {
+        success.push(series("p_llm", |p| p.p_llm));
+        losses.push(series("imitation", |p| p.imitation_loss));
+    }
+    vec![
+        Panel {
+            title: "success".into(),
+            series: success,
+        },
+        Panel {
+            title: "mean Q1 on training batches".into(),
+            series: vec![series("Q1", |p| p.mean_q)],
+        },
+        Panel {
+            title: "losses".into(),
+            series: losses,
+        },
+    ]
 }
 
 /// What `lingo eval` was asked for.
@@ -703,7 +706,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
 
 #[cfg(test)]
 mod tests {
-    use super::{config, Algo, Task, TrainKnobs};
+    use super::{config, curve_panels, Algo, Task, TrainKnobs};
     use clap::Parser;
 
     #[derive(Parser)]
@@ -726,5 +729,22 @@ mod tests {
         assert_eq!(rounds(Task::PickAndPlace, &[]), 2);
         assert_eq!(rounds(Task::Slide, &[]), 0);
         assert_eq!(rounds(Task::Slide, &["--dagger-rounds", "2"]), 2);
+    }
+
+    #[test]
+    fn td3_curves_have_no_controller_series() {
+        let names = |algo| -> Vec<String> {
+            curve_panels(&[], algo)
+                .iter()
+                .flat_map(|p| p.series.iter().map(|(n, _)| n.clone()))
+                .collect()
+        };
+        let td3 = names(Algo::Td3);
+        assert!(
+            !td3.iter().any(|n| n == "p_llm" || n == "imitation"),
+            "{td3:?}"
+        );
+        let plus = names(Algo::RlinguaPlus);
+        assert!(plus.iter().any(|n| n == "p_llm") && plus.iter().any(|n| n == "imitation"));
     }
 }

@@ -397,3 +397,44 @@ fn verbose_adds_each_episode_and_ctrl_c_in_mpc_writes_what_was_simulated() {
     assert!(csv.lines().count() > 2, "{csv}");
     std::fs::remove_dir_all(&out_dir).ok();
 }
+
+#[test]
+fn a_plot_crosses_out_episodes_that_ended_in_an_error_and_train_help_names_its_files() {
+    let nan = scratch(
+        "nan_for_plot.rhai",
+        "fn controller(gripper_position, target_position) {\n    (target_position - gripper_position) / 0.0\n}\n",
+    );
+    // Pure red (255, 0, 0) is the error cross's colour and no episode's.
+    let red_pixels = |controller: &str, name: &str| -> usize {
+        let png = std::env::temp_dir().join(format!("lingo-{name}-{}.png", std::process::id()));
+        let _ = lingo(&[
+            "run",
+            controller,
+            "--env",
+            "PandaReach",
+            "--episodes",
+            "2",
+            "--plot",
+            png.to_str().unwrap(),
+        ]);
+        let image = image::open(&png).unwrap().to_rgb8();
+        std::fs::remove_file(&png).ok();
+        image.pixels().filter(|p| p.0 == [255, 0, 0]).count()
+    };
+    let failed = red_pixels(nan.to_str().unwrap(), "failed");
+    let solved = red_pixels(&repo("examples/controllers/reach.rhai"), "solved");
+    assert!(failed > 20, "{failed} cross pixels");
+    assert_eq!(solved, 0);
+
+    let help = lingo(&["train", "--help"]);
+    let help = text(&help.stdout);
+    for file in [
+        "checkpoint.ckpt",
+        "metrics.csv",
+        "curve.png",
+        "run.toml",
+        "controller.rhai",
+    ] {
+        assert!(help.contains(file), "train --help does not name {file}");
+    }
+}
