@@ -68,15 +68,16 @@ pub fn run(
         report(&transcript, before);
         transcript.save(&path)?;
         match result {
+            // Failures are diagnostics: stderr, as in every subcommand.
             Err(e) => {
                 failures += 1;
-                println!("error: {e}");
-                println!("(the session continues; the failed turn is forgotten)");
+                eprintln!("error: {}", super::render_error(&anyhow::Error::from(e)));
+                eprintln!("(the session continues; the failed turn is forgotten)");
             }
             Ok(r) if !r.ok => {
                 failures += 1;
-                println!("{}", r.diagnostics);
-                println!(
+                eprintln!("{}", r.diagnostics);
+                eprintln!(
                     "error: the program still has {} error(s) after {} repair round(s)",
                     r.errors, r.rounds
                 );
@@ -119,6 +120,6 @@ fn execute(program: &str, schema: &lingo::lang::schema::Schema) {
             }
             println!("(compiled; no MPC planner in this build, so the plan is not executed)");
         }
-        Err(e) => println!("error: {e}"),
+        Err(e) => eprintln!("error: {e}"),
     }
 }

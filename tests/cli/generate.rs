@@ -171,10 +171,12 @@ fn chat_is_driven_through_stdin() {
         "{stdout}"
     );
     assert!(stdout.contains("plan 2: 4.0 s with"), "{stdout}");
+    // The failed turn's error is a diagnostic: on stderr.
     assert!(
-        stdout.contains("(the session continues; the failed turn is forgotten)"),
-        "{stdout}"
+        stderr.contains("(the session continues; the failed turn is forgotten)"),
+        "{stderr}"
     );
+    assert!(!stdout.contains("error:"), "{stdout}");
     assert!(!stdout.contains("never read"));
     assert!(stderr.contains("5 turn(s), 1 failed"), "{stderr}");
     let t = lingo::llm::Transcript::load(&dir.join("chat_manipulator.transcript.json")).unwrap();
