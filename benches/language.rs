@@ -1,6 +1,8 @@
-//! One call of a ~30-line pick-and-place controller, three ways, in one run:
-//! lingo's compiled closures, Rhai's evaluator on a pre-compiled AST, and
-//! the same logic as plain Rust. Prints ns/call and the ratios.
+//! One call of a ~30-line pick-and-place controller, four ways, in one run:
+//! lingo's compiled closures, Rhai's tree-walking evaluator on a
+//! pre-compiled AST, Rhai's bytecode VM (rhai's `grain` feature) on the
+//! same AST lowered once, and the same logic as plain Rust. Prints ns/call
+//! and the ratios.
 //!
 //! Run: `cargo bench --bench language`
 //!
@@ -145,7 +147,27 @@ fn main() {
         .collect();
     let raw = states();
 
-    // The three must agree before they are timed.
+    // Rhai's bytecode VM: the same engine (lingo's builtins and the
+    // sandbox's limits), the same AST, lowered to bytecode once.
+    let (engine, ast, entry, _) = reference.prepared(&inputs[0]);
+    let bytecode = rhai::grain::Compiler::new().compile(ast);
+    let entry = entry.to_string();
+    let mut vm = rhai::grain::Vm::new(engine);
+    let mut vm_call = |i: &Inputs| -> Vec<f64> {
+        let (_, _, _, args) = reference.prepared(i);
+        let out: rhai::Array = vm
+            .call_fn_with_options(
+                rhai::CallFnOptions::new().eval_ast(false),
+                &mut rhai::Scope::new(),
+                &bytecode,
+                &entry,
+                args,
+            )
+            .expect("the VM runs the controller");
+        out.iter().map(|v| v.as_float().expect("a float")).collect()
+    };
+
+    // The four must agree before they are timed.
     for (f, s) in flat.iter().zip(&raw) {
         let mut out = [0.0; 4];
         compiled.act_flat(f, &mut out).unwrap();
@@ -159,6 +181,7 @@ fn main() {
         let mut i = Inputs::for_schema(&schema);
         i.as_mut_slice().copy_from_slice(f);
         assert_eq!(out.to_vec(), reference.call(&i).unwrap());
+        assert_eq!(out.to_vec(), vm_call(&i));
         assert_eq!(out, r);
     }
 
@@ -166,7 +189,8 @@ fn main() {
     let mut out = [0.0; 4];
     // Rounds interleave the three so each round's ratios compare runs made
     // under the same machine conditions; medians are reported.
-    let (mut plain, mut fast, mut slow) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut plain, mut fast, mut slow, mut vm_times) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..11 {
         plain.push(time(400_000, 3, |i| {
             let s = &raw[i % n];
@@ -187,6 +211,9 @@ fn main() {
         slow.push(time(1_000, 3, |i| {
             black_box(reference.call(black_box(&inputs[i % n])).unwrap());
         }));
+        vm_times.push(time(1_000, 3, |i| {
+            black_box(vm_call(black_box(&inputs[i % n])));
+        }));
     }
     let median = |mut v: Vec<f64>| {
         v.sort_by(|a, b| a.total_cmp(b));
@@ -194,13 +221,25 @@ fn main() {
     };
     let ratio_fast: Vec<f64> = fast.iter().zip(&plain).map(|(a, b)| a / b).collect();
     let ratio_slow: Vec<f64> = slow.iter().zip(&fast).map(|(a, b)| a / b).collect();
-    let (t_plain, t_compiled, t_rhai) = (median(plain), median(fast), median(slow));
-    let (r_fast, r_slow) = (median(ratio_fast), median(ratio_slow));
+    let ratio_vm: Vec<f64> = vm_times.iter().zip(&fast).map(|(a, b)| a / b).collect();
+    let ratio_vm_tree: Vec<f64> = slow.iter().zip(&vm_times).map(|(a, b)| a / b).collect();
+    let (t_plain, t_compiled, t_rhai, t_vm) =
+        (median(plain), median(fast), median(slow), median(vm_times));
+    let (r_fast, r_slow, r_vm, r_tree) = (
+        median(ratio_fast),
+        median(ratio_slow),
+        median(ratio_vm),
+        median(ratio_vm_tree),
+    );
 
     println!("pick-and-place controller, one call (medians over 11 interleaved rounds):");
     println!("  plain Rust          {t_plain:>10.1} ns/call");
     println!("  lingo compiled      {t_compiled:>10.1} ns/call   {r_fast:>6.2}x plain Rust (target <= 5x)");
     println!("  Rhai evaluator      {t_rhai:>10.1} ns/call   {r_slow:>6.0}x lingo compiled (target >= 100x)");
+    println!(
+        "  Rhai bytecode VM    {t_vm:>10.1} ns/call   {r_vm:>6.0}x lingo compiled (target >= 50x); the evaluator takes {r_tree:.2}x the VM's time ({} AST fragments left to the evaluator)",
+        bytecode.residual_count()
+    );
 
     second_wall(&schema);
 }

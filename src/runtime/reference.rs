@@ -478,10 +478,19 @@ impl ReferenceController {
         })
     }
 
-    /// Call the controller on `inputs`; returns the output as floats.
-    pub fn call(&self, inputs: &Inputs) -> Result<Vec<f64>, ReferenceError> {
-        let args: Vec<Dynamic> = self
-            .params
+    /// The engine (sandboxed, with lingo's builtins and the schema's
+    /// functions registered), the parsed program, the entry's name and
+    /// the arguments of a call on `inputs`: what another Rhai back end
+    /// needs to run the same call (the language benchmark runs them on
+    /// Rhai's bytecode VM).
+    /// The call's deadline starts now, as [`call`](Self::call)'s does.
+    pub fn prepared(&self, inputs: &Inputs) -> (&Engine, &AST, &str, Vec<Dynamic>) {
+        self.started.set(Instant::now());
+        (&self.engine, &self.ast, &self.entry, self.args(inputs))
+    }
+
+    fn args(&self, inputs: &Inputs) -> Vec<Dynamic> {
+        self.params
             .iter()
             .map(|&i| {
                 let at = inputs.offset(i);
@@ -493,7 +502,12 @@ impl ReferenceController {
                     _ => Dynamic::from_float(values[0]),
                 }
             })
-            .collect();
+            .collect()
+    }
+
+    /// Call the controller on `inputs`; returns the output as floats.
+    pub fn call(&self, inputs: &Inputs) -> Result<Vec<f64>, ReferenceError> {
+        let args = self.args(inputs);
         let options = rhai::CallFnOptions::new().eval_ast(false);
         self.started.set(Instant::now());
         let out: Dynamic = self
