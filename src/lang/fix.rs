@@ -178,14 +178,19 @@ pub struct Badness {
 
 impl Badness {
     /// Whether a program this bad is worse than one `before` bad: it no
-    /// longer parses, or it has more errors *and* more that need a person.
+    /// longer parses, or it parses as before and has more errors *and* more
+    /// that need a person.
     /// Counting either alone misjudges progress: translating a Python
     /// block reveals a dozen habits (`np.`, `and`, `True`) the next round
     /// fixes, and fixing `np.clip` may reveal the wrong output type it
     /// hid, in place of itself.
     pub fn is_worse_than(self, before: Badness) -> bool {
-        (self.unparsed && !before.unparsed)
-            || (self.errors > before.errors && self.unfixable > before.unfixable)
+        if self.unparsed != before.unparsed {
+            // Parsing at last is progress whatever the checker then finds:
+            // its errors were hidden behind the syntax error.
+            return self.unparsed;
+        }
+        self.errors > before.errors && self.unfixable > before.unfixable
     }
 }
 

@@ -9,7 +9,8 @@
 //! the lines the model wrote):
 //!
 //! - a header's `:` becomes ` {`, and a `}` closes the block where the
-//!   indentation falls back; `elif`/`else` continue the chain as
+//!   indentation falls back (a one-line `if c: x = 1` is a header and a
+//!   body one level in); `elif`/`else` continue the chain as
 //!   `} else if … {` / `} else {`;
 //! - `def name(a: T, b=1):` becomes `fn name(a, b) {`;
 //! - `for i in range(a, b):` becomes `for i in a..b {`;
@@ -73,7 +74,7 @@ pub(crate) fn translate(text: &str, all: &[Token]) -> Option<Vec<Diagnostic>> {
         .filter(|t| !inside_docstring(t))
         .collect();
     let s = |i: usize| &text[code[i].span.range()];
-    let lines = logical_lines(text, &code);
+    let lines = split_inline_bodies(text, &code, logical_lines(text, &code));
     let is_header = |l: &Line| HEADERS.contains(&s(l.first)) && s(l.last) == ":";
     let first_header = lines.iter().find(|l| is_header(l))?;
     // A program already in braces that only misspells one header is left
@@ -353,6 +354,43 @@ fn logical_lines(text: &str, code: &[Token]) -> Vec<Line> {
         });
     }
     lines
+}
+
+/// `if c: x = 1` as two lines, the header and its body one level in, so
+/// the one-line form is translated as the indented one is.
+fn split_inline_bodies(text: &str, code: &[Token], lines: Vec<Line>) -> Vec<Line> {
+    let s = |i: usize| &text[code[i].span.range()];
+    let mut out = Vec::with_capacity(lines.len());
+    for line in lines {
+        let opens = matches!(s(line.first), "if" | "elif" | "else" | "for" | "while");
+        let mut depth = 0i32;
+        let colon = (line.first..line.last).find(|&i| {
+            match s(i) {
+                "(" | "[" | "{" => depth += 1,
+                ")" | "]" | "}" => depth -= 1,
+                _ => {}
+            }
+            depth == 0 && s(i) == ":"
+        });
+        match colon.filter(|_| opens) {
+            Some(c) => {
+                out.push(Line {
+                    indent: line.indent,
+                    indent_text: line.indent_text.clone(),
+                    first: line.first,
+                    last: c,
+                });
+                out.push(Line {
+                    indent: line.indent + 1,
+                    indent_text: format!("{}    ", line.indent_text),
+                    first: c + 1,
+                    last: line.last,
+                });
+            }
+            None => out.push(line),
+        }
+    }
+    out
 }
 
 /// `def name(a: T, b=1) -> R:` as `fn name(a, b) {`, and the parameters.

@@ -229,3 +229,32 @@ fn a_python_conditional_as_a_whole_right_hand_side_becomes_an_if_expression() {
         .iter()
         .any(|d| d.code == Code::PythonConstruct));
 }
+
+#[test]
+fn one_line_python_blocks_translate_and_parsing_at_last_counts_as_progress() {
+    let s = schema("panda-reach").unwrap();
+    let text = "def controller(gripper_position, target_position):\n    \
+                d = target_position - gripper_position\n    \
+                if d[2] > 0.0: d[2] = 0.0\n    \
+                else: d[2] = 0.5 * d[2]\n    \
+                while norm(d) > 1.0:\n        d = 0.5 * d\n    \
+                return d\n";
+    let fixed = fix::fix_all_mapped(text, &s, 16);
+    assert!(
+        fixed.text.contains("if d[2] > 0.0 { d[2] = 0.0;"),
+        "{}",
+        fixed.text
+    );
+    // The translation parses; what is left is the checker's to say (a
+    // `while` loop, at its own line), not a syntax error.
+    let result = check_source(&fixed.text, &s);
+    let codes: Vec<(Code, usize)> = result
+        .diagnostics
+        .iter()
+        .map(|d| {
+            let at = fixed.map.to_original(d.span.start);
+            (d.code, text[..at].matches('\n').count() + 1)
+        })
+        .collect();
+    assert_eq!(codes, [(Code::UnboundedLoop, 5)], "{}", fixed.text);
+}
