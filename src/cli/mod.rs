@@ -283,6 +283,14 @@ pub fn read_text(path: &Path) -> Result<String> {
     utf8(path, read_limited(path, limit, "a program or an answer")?)
 }
 
+/// A program's name without its directories, for a plot's title:
+/// `examples/controllers/push.rhai` is `push.rhai`, `<stdin>` stays.
+pub fn short_name(name: &str) -> String {
+    Path::new(name)
+        .file_name()
+        .map_or(name.to_string(), |f| f.to_string_lossy().into_owned())
+}
+
 /// Whether `path` is `-`, standard input.
 pub fn is_stdin(path: &Path) -> bool {
     path.as_os_str() == "-"

@@ -201,7 +201,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             "lingo mpc: {} on the {}",
             sources
                 .iter()
-                .map(|(n, _)| short_name(n))
+                .map(|(n, _)| super::short_name(n))
                 .collect::<Vec<_>>()
                 .join(", "),
             robot.name()
@@ -287,13 +287,6 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// A program's file name without its directories, for a title.
-fn short_name(name: &str) -> String {
-    Path::new(name)
-        .file_name()
-        .map_or(name.to_string(), |f| f.to_string_lossy().into_owned())
 }
 
 /// Whether `--video` asks for an MP4 (or a contact sheet); checked before

@@ -172,10 +172,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     let n = episodes.max(1) as f64;
     let drawn = match plot {
         Some(p) => {
-            let file = controller
-                .file_name()
-                .map_or(name.clone(), |f| f.to_string_lossy().into_owned());
-            let title = format!("{file} on {}", task.env_name());
+            let title = format!("{} on {}", super::short_name(&name), task.env_name());
             Some(super::plot::draw(p, &title, &paths)?)
         }
         None => None,

@@ -73,15 +73,15 @@ pub(crate) fn translate(text: &str, all: &[Token]) -> Option<Vec<Diagnostic>> {
         .filter(|t| t.kind != TokKind::Comment && t.kind != TokKind::HashComment)
         .filter(|t| !inside_docstring(t))
         .collect();
+    // A program already in braces (every lingo program, and one that only
+    // misspells a header) is left to the token lints, before any work.
+    if code.iter().any(|t| &text[t.span.range()] == "{") {
+        return None;
+    }
     let s = |i: usize| &text[code[i].span.range()];
     let lines = split_inline_bodies(text, &code, logical_lines(text, &code));
     let is_header = |l: &Line| HEADERS.contains(&s(l.first)) && s(l.last) == ":";
     let first_header = lines.iter().find(|l| is_header(l))?;
-    // A program already in braces that only misspells one header is left
-    // to the token lints.
-    if code.iter().any(|t| &text[t.span.range()] == "{") {
-        return None;
-    }
 
     // The end of the last token starting on each physical line.
     let mut line_ends = vec![0usize; all.last().map_or(0, |t| t.line) + 1];

@@ -1,29 +1,12 @@
 //! The `lingo` command as a user runs it: exit codes, output, files.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn lingo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lingo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use super::support::{lingo, repo, scratch};
 
 fn corpus(path: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/corpus")
-        .join(path)
-        .display()
-        .to_string()
-}
-
-fn scratch(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lingo-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
+    repo(&format!("tests/corpus/{path}"))
 }
 
 #[test]

@@ -4,4 +4,5 @@ mod commands;
 mod consistency;
 mod generate;
 mod readme;
+mod support;
 mod train;

@@ -2,22 +2,13 @@
 //! them: files written, resume, refusal to overwrite, Ctrl-C.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn lingo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lingo"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use super::support::{lingo, repo};
 
 fn example(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("examples/controllers")
-        .join(name)
-        .display()
-        .to_string()
+    repo(&format!("examples/controllers/{name}"))
 }
 
 fn run_dir(name: &str) -> PathBuf {
