@@ -1,7 +1,10 @@
 //! MuJoCo and MPC throughput, in one run: raw `mj_step` rate of each model
 //! (one thread), the share of rollout time spent in the reward closure,
-//! and the planner with its default settings — physics steps/s across its
-//! workers, planning iterations/s and real-time factor.
+//! the planner's physics steps/s across its workers on the simulated model
+//! (the rollout module's workload), and the full receding-horizon loop at
+//! the default settings beside the previous defaults (every rollout on the
+//! simulated model, predictive sampling): iterations/s and real-time
+//! factor, with their ratio.
 //!
 //! `cargo bench --bench mpc [-- SECONDS]`; `bench/mujoco_rollout.py` runs
 //! the same models through the `mujoco` Python package's rollout module
@@ -28,6 +31,18 @@ const PROGRAMS: [(Robot, &str); 2] = [
     ),
 ];
 
+/// `settings` as the defaults were before the planning model and the
+/// cross-entropy method: every rollout on the simulated model, predictive
+/// sampling with 24 candidates.
+fn previous(settings: &PlannerSettings) -> PlannerSettings {
+    settings
+        .with_toml(
+            "method = \"sampling\"\nsamples = 24\nplanning_timestep = 0.0\n\
+             planning_cone = \"model\"\nplanning_condim = 0",
+        )
+        .expect("valid settings")
+}
+
 fn main() {
     let seconds: f64 = std::env::args()
         .skip(1)
@@ -39,6 +54,7 @@ fn main() {
         "{:12} {:>14} {:>14} {:>16} {:>12} {:>10} {:>8}",
         "robot", "mj_step/s (1t)", "reward share", "planner steps/s", "iter/s", "RTF", "ratio"
     );
+    let mut full_loops = Vec::new();
     for (kind, source) in PROGRAMS {
         let robot = kind.simulation();
         let model = robot.load().expect("bundled model");
@@ -73,6 +89,8 @@ fn main() {
         // The planner's physics throughput on the rollout module's workload
         // (bench/mujoco_rollout.py): iterations from the start state.
         let settings = PlannerSettings::for_robot(kind);
+        // On the simulated model, as the rollout module rolls out.
+        let sampling = previous(&settings);
         let mut start = MjData::new(&model);
         robot.reset(&model, &mut start, 0);
         // A fresh planner per iteration, so every batch is noise around the
@@ -81,7 +99,7 @@ fn main() {
         let mut elapsed = Duration::ZERO;
         for k in 0..21u64 {
             let mut planner =
-                PredictiveSampling::new(&model, settings.clone(), &u, k).expect("valid settings");
+                PredictiveSampling::new(&model, sampling.clone(), &u, k).expect("valid settings");
             let t = Instant::now();
             planner.iterate(&start, &reward).expect("finite");
             if k > 0 {
@@ -92,22 +110,50 @@ fn main() {
         }
         let planner = rollout_steps as f64 / elapsed.as_secs_f64();
 
-        // The whole receding-horizon loop.
-        let (_, stats) = run_programs(robot, &plans, Some(seconds), &settings, 0, |_| {
-            std::ops::ControlFlow::Continue(())
-        })
-        .expect("runs");
-        let wall = stats.wall.as_secs_f64();
+        // The whole receding-horizon loop, at the defaults and at the
+        // defaults before the planning model and the cross-entropy method.
+        let mut loops = Vec::new();
+        for (label, s) in [
+            ("defaults", settings.clone()),
+            ("full model, sampling", previous(&settings)),
+        ] {
+            let (_, stats) = run_programs(robot, &plans, Some(seconds), &s, 0, |_| {
+                std::ops::ControlFlow::Continue(())
+            })
+            .expect("runs");
+            loops.push((label, stats));
+        }
+        let wall = loops[0].1.wall.as_secs_f64();
         println!(
             "{:12} {:>14.0} {:>13.1}% {:>16.0} {:>12.1} {:>10.2} {:>7.2}x",
             robot.name(),
             raw,
             100.0 * share,
             planner,
-            stats.iterations as f64 / wall,
-            stats.real_time_factor(),
+            loops[0].1.iterations as f64 / wall,
+            loops[0].1.real_time_factor(),
             planner / raw,
         );
+        full_loops.push((robot.name(), loops));
+    }
+    println!();
+    println!("full MPC loop, {seconds} s, the same program and seed:");
+    println!(
+        "{:12} {:22} {:>8} {:>12} {:>8}",
+        "robot", "settings", "RTF", "iter/sim s", "ratio"
+    );
+    for (name, loops) in &full_loops {
+        let base = loops[1].1.real_time_factor();
+        for (label, stats) in loops {
+            println!(
+                "{:12} {:22} {:>8.2} {:>12.1} {:>7.2}x",
+                name,
+                label,
+                stats.real_time_factor(),
+                stats.iterations as f64 / stats.simulated.max(1e-9),
+                stats.real_time_factor() / base,
+            );
+        }
     }
     println!("(planner steps/s: 20 first iterations from the start state on all workers, the rollout module's workload;");
     println!(" ratio: that over raw one-thread mj_step/s; iter/s and RTF: the full receding-horizon loop)");

@@ -469,3 +469,242 @@ fn every_robot_has_its_planner_defaults() {
     let m = PlannerSettings::for_robot(Robot::Manipulator);
     assert_eq!((q.knots, m.knots), (3, 4));
 }
+
+/// The pendulum of the iLQG test, as a model and a reward: swing to 1 rad
+/// and hold still there.
+fn pendulum() -> (mujoco_rs::prelude::MjModel, lingo::mpc::Reward) {
+    use lingo::mpc::{Reward, Term};
+    let model = mujoco_rs::prelude::MjModel::from_xml_string(
+        r#"<mujoco><option timestep="0.005"/><worldbody><body>
+             <joint name="j" axis="0 1 0" damping="0.05"/>
+             <geom type="capsule" fromto="0 0 0 0 0 -0.3" size="0.02" mass="1"/>
+           </body></worldbody>
+           <actuator><motor joint="j" ctrlrange="-2 2"/></actuator></mujoco>"#,
+    )
+    .unwrap();
+    let reward = Reward::new(vec![
+        Term {
+            name: "angle".into(),
+            weight: 1.0,
+            residual: Box::new(|d| (d.qpos()[0] - 1.0).powi(2)),
+        },
+        Term {
+            name: "speed".into(),
+            weight: 0.01,
+            residual: Box::new(|d| d.qvel()[0].powi(2)),
+        },
+    ]);
+    (model, reward)
+}
+
+#[test]
+fn the_cross_entropy_method_swings_a_pendulum_to_its_target_and_holds_it() {
+    use lingo::mpc::cross_entropy::CrossEntropy;
+    use lingo::mpc::Planner;
+    let (model, reward) = pendulum();
+    let settings = PlannerSettings::for_robot(Robot::Quadruped)
+        .with_toml(
+            "method = \"cem\"\nhorizon = 0.5\nsamples = 12\nelites = 3\nnoise = 0.2\nthreads = 1",
+        )
+        .unwrap();
+    let mut planner = CrossEntropy::new(&model, settings, &[0.0], 3).unwrap();
+    let mut data = mujoco_rs::prelude::MjData::new(&model);
+    let mut u = [0.0];
+    for _ in 0..150 {
+        planner.iterate(&data, &reward).unwrap();
+        // The detached policy says what the planner says.
+        let (policy, mut v) = (planner.policy(), [0.0]);
+        policy.action(&data, &mut v);
+        planner.action(&data, &mut u);
+        assert_eq!(u, v);
+        for _ in 0..4 {
+            planner.action(&data, &mut u);
+            assert!(u[0].abs() <= 2.0, "controls stay in range");
+            data.ctrl_mut().copy_from_slice(&u);
+            data.step();
+        }
+    }
+    let angle = data.qpos()[0];
+    assert!((angle - 1.0).abs() < 0.05, "ended at {angle} rad");
+}
+
+#[test]
+fn a_detached_policy_acts_as_its_planner_did() {
+    use lingo::mpc::planner;
+    let (model, reward) = pendulum();
+    for method in ["sampling", "cem", "ilqg"] {
+        let settings = PlannerSettings::for_robot(Robot::Quadruped)
+            .with_toml(&format!(
+                "method = \"{method}\"\nhorizon = 0.3\nthreads = 1"
+            ))
+            .unwrap();
+        let mut p = planner(&model, &settings, &[0.0], 1).unwrap();
+        let mut data = mujoco_rs::prelude::MjData::new(&model);
+        data.qpos_mut()[0] = 0.4;
+        p.iterate(&data, &reward).unwrap();
+        let policy = p.policy();
+        let (mut a, mut b) = ([0.0], [0.0]);
+        p.action(&data, &mut a);
+        // Another iteration changes the planner's plan, not the copy.
+        data.qpos_mut()[0] = -0.4;
+        p.iterate(&data, &reward).unwrap();
+        data.qpos_mut()[0] = 0.4;
+        policy.action(&data, &mut b);
+        assert_eq!(a, b, "{method}: the copy is the plan it was taken from");
+        for _ in 0..6 {
+            policy.action(&data, &mut b);
+            assert!(b[0].is_finite() && b[0].abs() <= 2.0, "{method}: {b:?}");
+            data.step();
+        }
+    }
+}
+
+#[test]
+fn the_planning_model_differs_only_in_its_options_and_a_plan_on_it_solves_the_task() {
+    use lingo::mpc::planning_model;
+    let robot = Robot::Manipulator.simulation();
+    let model = robot.load().unwrap();
+    let settings = PlannerSettings::for_robot(Robot::Manipulator)
+        .with_toml("planning_timestep = 0.004\nplanning_cone = \"pyramidal\"\nplanning_condim = 3")
+        .unwrap();
+    let planning = planning_model(&model, &settings);
+    assert_eq!(planning.opt().timestep, 0.004);
+    assert_eq!(
+        model.opt().timestep,
+        0.002,
+        "the simulated model keeps its own"
+    );
+    assert_ne!(planning.opt().cone, model.opt().cone);
+    assert!(planning.geom_condim().iter().all(|&c| c <= 3));
+    assert!(model.geom_condim().contains(&6));
+    // Planned on the coarse model, executed on the true one.
+    let source = r#"reset_reward(); set_l2_distance_reward("palm", "apple"); execute_plan(2);"#;
+    let (traj, _) = run_programs(
+        robot,
+        &plans(Robot::Manipulator, source),
+        None,
+        &settings,
+        1,
+        |_| std::ops::ControlFlow::Continue(()),
+    )
+    .unwrap();
+    let gaps: Vec<f64> = traj
+        .rows
+        .windows(2)
+        .map(|w| w[1].time - w[0].time)
+        .collect();
+    assert!(
+        gaps.iter().all(|g| (g - 0.02).abs() < 1e-9),
+        "rows every control interval"
+    );
+    let v = tasks::task("touch-apple").unwrap().check(&traj).unwrap();
+    assert!(v.success, "{}", v.measured);
+}
+
+#[test]
+fn the_real_time_loop_simulates_at_clock_speed_and_applies_the_plans() {
+    use lingo::mpc::run_realtime;
+    let robot = Robot::Quadruped.simulation();
+    let p = plans(
+        Robot::Quadruped,
+        "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 0.0); execute_plan(0.4);
+         set_torso_targets(0.15, 0.0, 0.0, (), [0.0, 0.0], (), 0.0); execute_plan(0.4);",
+    );
+    let settings = quick(Robot::Quadruped);
+    let (traj, stats) = run_realtime(robot, &p, None, &settings, 2, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert!(!stats.stopped);
+    assert!((stats.simulated - 0.8).abs() < 0.01, "{}", stats.simulated);
+    assert!(stats.iterations >= 1, "the planner ran alongside");
+    // Never ahead of the clock (a property of the loop, not a speed).
+    assert!(stats.wall.as_secs_f64() >= stats.simulated - 0.01);
+    assert!(
+        (traj.rows.len() as i64 - 40).abs() <= 1,
+        "{} rows",
+        traj.rows.len()
+    );
+    let (first, last) = (&traj.rows[0], traj.rows.last().unwrap());
+    assert_eq!((first.plan, last.plan), (0, 1), "the second plan took over");
+    assert!(last.terms.iter().any(Option::is_some));
+
+    // Stopped by progress: what was simulated until then.
+    let (traj, stats) = run_realtime(robot, &p, None, &settings, 2, |t| {
+        if t >= 0.2 {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    })
+    .unwrap();
+    assert!(
+        stats.stopped && stats.simulated < 0.3,
+        "{}",
+        stats.simulated
+    );
+    assert!(traj.rows.last().unwrap().time < 0.3);
+}
+
+/// One real-time run of `p` from `data`'s state.
+fn turn<'m>(
+    model: &'m mujoco_rs::prelude::MjModel,
+    data: &mut lingo::mpc::Data<'m>,
+    initial: &[f64],
+    p: &[Plan],
+    settings: &PlannerSettings,
+) -> (lingo::envs::mujoco::Trajectory, lingo::mpc::RealtimeStats) {
+    let robot = Robot::Quadruped.simulation();
+    lingo::mpc::realtime::run_realtime_from(
+        robot,
+        model,
+        data,
+        initial,
+        p,
+        None,
+        settings,
+        0,
+        |_| std::ops::ControlFlow::Continue(()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_real_time_run_goes_on_from_the_state_it_is_given() {
+    use mujoco_rs::prelude::MjData;
+    let robot = Robot::Quadruped.simulation();
+    let model = robot.load().unwrap();
+    let initial = robot.initial_controls(&model).unwrap();
+    let p = plans(
+        Robot::Quadruped,
+        "reset_reward(); set_torso_targets(0.3, 0.0, 0.0, (), [0.0, 0.0], (), 0.0); execute_plan(0.2);",
+    );
+    let settings = quick(Robot::Quadruped);
+    let mut data = MjData::new(&model);
+    robot.reset(&model, &mut data, 0);
+    let (_, first) = turn(&model, &mut data, &initial, &p, &settings);
+    let (traj, second) = turn(&model, &mut data, &initial, &p, &settings);
+    assert!((first.simulated - 0.2).abs() < 0.01 && (second.simulated - 0.2).abs() < 0.01);
+    assert!((data.time() - 0.4).abs() < 0.01, "{}", data.time());
+    assert!(
+        traj.rows[0].time > 0.2,
+        "the second turn's rows follow the first's"
+    );
+}
+
+#[test]
+fn planning_model_settings_out_of_range_are_refused() {
+    let s = PlannerSettings::for_robot(Robot::Manipulator);
+    for bad in [
+        "planning_timestep = -0.001",
+        "planning_timestep = 0.5",
+        "planning_condim = 2",
+        "planning_cone = \"round\"",
+        "elites = 0",
+        "elites = 100",
+        "min_noise = -1",
+        "method = \"mppi\"",
+    ] {
+        assert!(s.with_toml(bad).is_err(), "{bad}");
+    }
+}

@@ -217,6 +217,13 @@ pub enum Command {
         /// Planner settings (TOML; any subset of the fields).
         #[arg(long, value_name = "FILE")]
         planner: Option<PathBuf>,
+        /// Simulate at wall-clock speed while the planner iterates in
+        /// parallel on the latest state, as MuJoCo MPC's agent does. How
+        /// many plans fit into a simulated second depends on the machine,
+        /// so, unlike the default mode, the same seed does not give the
+        /// same trajectory.
+        #[arg(long)]
+        realtime: bool,
         /// Directory for trajectory.csv and plot.png.
         #[arg(long, default_value = "runs/mpc")]
         out: PathBuf,
@@ -284,6 +291,12 @@ pub enum Command {
         /// Where to write the transcript (after every turn).
         #[arg(long, value_name = "FILE")]
         transcript: Option<PathBuf>,
+        /// Run each turn's plans on the robot under MPC in real time (as
+        /// `lingo mpc --realtime`), each turn going on from where the last
+        /// left the robot. Not reproducible from run to run: how many plans
+        /// fit into a simulated second depends on the machine.
+        #[arg(long)]
+        simulate: bool,
         #[command(flatten)]
         llm: LlmArgs,
     },

@@ -9,16 +9,26 @@ use anyhow::Result;
 
 use super::args::{LlmArgs, RobotArg};
 use super::generate::{provider, report};
+use std::ops::ControlFlow;
+
+use lingo::envs::mujoco::{Data, MujocoRobot};
+use lingo::envs::Robot;
 use lingo::llm::{ChatSession, Prompts, Run, Transcript};
-use lingo::runtime::RewardProgram;
+use lingo::mpc::realtime::run_realtime_from;
+use lingo::mpc::PlannerSettings;
+use lingo::runtime::{Plan, RewardProgram};
+use mujoco_rs::prelude::{MjData, MjModel};
 
 pub fn run(
-    robot: RobotArg,
+    robot_arg: RobotArg,
     coder_only: bool,
     transcript_path: Option<PathBuf>,
+    simulate: bool,
     llm: &LlmArgs,
 ) -> Result<ExitCode> {
-    let robot = robot.reward_robot();
+    let robot = robot_arg.reward_robot();
+    let model = robot_arg.0.simulation().load()?;
+    let mut world = simulate.then(|| World::new(robot_arg.0, &model));
     let prompts = Prompts::bundled()?;
     let (provider, settings) = provider(llm)?;
     let path = transcript_path
@@ -84,7 +94,14 @@ pub fn run(
             }
             Ok(r) => {
                 println!("```rhai\n{}\n```", r.program.trim_end());
-                execute(&r.program, session.schema());
+                if let Some(plans) = execute(&r.program, session.schema()) {
+                    if let Some(world) = world.as_mut() {
+                        if let Err(e) = world.run(&plans) {
+                            failures += 1;
+                            eprintln!("error: {}", super::render_error(&e));
+                        }
+                    }
+                }
             }
         }
     }
@@ -100,9 +117,8 @@ pub fn run(
     })
 }
 
-/// Compile the turn's program and show the plan it sets up. The MuJoCo
-/// planner that would execute it is not part of this build.
-fn execute(program: &str, schema: &lingo::lang::schema::Schema) {
+/// Compile the turn's program and show the plans it sets up.
+fn execute(program: &str, schema: &lingo::lang::schema::Schema) -> Option<Vec<Plan>> {
     match RewardProgram::compile(program, schema).and_then(|p| p.run()) {
         Ok(spec) => {
             for (i, plan) in spec.plans.iter().enumerate() {
@@ -118,8 +134,83 @@ fn execute(program: &str, schema: &lingo::lang::schema::Schema) {
                     }
                 );
             }
-            println!("(compiled; no MPC planner in this build, so the plan is not executed)");
+            Some(spec.plans)
         }
-        Err(e) => eprintln!("error: {e}"),
+        Err(e) => {
+            eprintln!("error: {e}");
+            None
+        }
+    }
+}
+
+/// The robot a `--simulate` session moves: one simulation for the whole
+/// conversation, so every turn starts where the last one ended.
+struct World<'m> {
+    robot: &'static dyn MujocoRobot,
+    model: &'m MjModel,
+    data: Data<'m>,
+    settings: PlannerSettings,
+    turn: u64,
+}
+
+impl<'m> World<'m> {
+    fn new(kind: Robot, model: &'m MjModel) -> Self {
+        let robot = kind.simulation();
+        let mut data = MjData::new(model);
+        robot.reset(model, &mut data, 0);
+        World {
+            robot,
+            model,
+            data,
+            settings: PlannerSettings::for_robot(kind),
+            turn: 0,
+        }
+    }
+
+    /// Run `plans` in real time from the current state, and say how it
+    /// went.
+    fn run(&mut self, plans: &[Plan]) -> Result<()> {
+        // The controls in force hold the pose until the first plan is ready.
+        let held = self.data.ctrl().to_vec();
+        let initial = if self.turn == 0 {
+            self.robot.initial_controls(self.model)?
+        } else {
+            held
+        };
+        self.turn += 1;
+        super::interrupt::install();
+        let (traj, stats) = run_realtime_from(
+            self.robot,
+            self.model,
+            &mut self.data,
+            &initial,
+            plans,
+            None,
+            &self.settings,
+            self.turn,
+            |_| {
+                if super::interrupt::requested() {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            },
+        )?;
+        println!(
+            "simulated {:.2} s in real time ({:.1} planning iterations per simulated second){}",
+            stats.simulated,
+            stats.iterations_per_simulated_second(),
+            if stats.stopped { ", interrupted" } else { "" }
+        );
+        if let Some(row) = traj.rows.last() {
+            let shown: Vec<String> = traj
+                .metric_names
+                .iter()
+                .zip(&row.metrics)
+                .map(|(n, v)| format!("{n} {v:.3}"))
+                .collect();
+            println!("now: {}", shown.join(", "));
+        }
+        Ok(())
     }
 }

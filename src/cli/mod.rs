@@ -178,6 +178,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             fps,
             list_tasks,
             format,
+            realtime,
         } => {
             if list_tasks {
                 return mpc::list_tasks();
@@ -194,6 +195,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 frames,
                 fps,
                 format,
+                realtime,
             })
         }
         Command::Explain { code, list } => explain::print(code.as_deref(), list),
@@ -207,8 +209,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             robot,
             coder_only,
             transcript,
+            simulate,
             llm,
-        } => chat::run(robot, coder_only, transcript, &llm),
+        } => chat::run(robot, coder_only, transcript, simulate, &llm),
     }
 }
 

@@ -10,7 +10,7 @@ use std::ops::ControlFlow;
 
 use lingo::envs::mujoco::{tasks, MujocoRobot, Trajectory};
 use lingo::envs::Robot;
-use lingo::mpc::{run_programs, PlannerSettings};
+use lingo::mpc::{run_programs, run_realtime, PlannerSettings, RunStats};
 use lingo::runtime::{Plan, RewardProgram};
 
 use super::args::Format;
@@ -28,6 +28,7 @@ pub struct Args<'a> {
     pub frames: usize,
     pub fps: f64,
     pub format: Format,
+    pub realtime: bool,
 }
 
 /// The task named on the command line, with a "did you mean" for a typo.
@@ -138,14 +139,29 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     // simulated time, which is what a person waiting wants.
     let bar = super::output::bar((total * 10.0).round() as u64, "× 0.1 s simulated");
     super::interrupt::install();
-    let (traj, stats) = run_programs(robot, &plans, a.seconds, &settings, a.seed, |t| {
+    let progress = |t: f64| {
         bar.set_position((t * 10.0) as u64);
         if super::interrupt::requested() {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())
         }
-    })?;
+    };
+    // The real-time run's lag behind the wall clock, when there is one.
+    let (traj, stats, lag) = if a.realtime {
+        let (traj, s) = run_realtime(robot, &plans, a.seconds, &settings, a.seed, progress)?;
+        let stats = RunStats {
+            iterations: s.iterations,
+            rollout_steps: s.rollout_steps,
+            simulated: s.simulated,
+            wall: s.wall,
+            stopped: s.stopped,
+        };
+        (traj, stats, Some(s.max_lag))
+    } else {
+        let (traj, stats) = run_programs(robot, &plans, a.seconds, &settings, a.seed, progress)?;
+        (traj, stats, None)
+    };
     bar.finish_and_clear();
     if stats.stopped {
         super::output::note!(
@@ -240,6 +256,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
                 "wall_s": stats.wall.as_secs_f64(),
                 "real_time_factor": stats.real_time_factor(),
                 "iterations": stats.iterations,
+                "iterations_per_simulated_s": stats.iterations as f64 / stats.simulated.max(1e-9),
+                "realtime": a.realtime,
+                "max_lag_s": lag,
                 "rollout_steps_per_s": stats.rollout_steps as f64 / wall,
                 "interrupted": stats.stopped,
                 "final": final_metrics.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect::<serde_json::Map<String, serde_json::Value>>(),
@@ -261,6 +280,13 @@ pub fn run(a: &Args) -> Result<ExitCode> {
                 stats.iterations as f64 / wall,
                 stats.rollout_steps as f64 / wall,
             );
+            if let Some(lag) = lag {
+                println!(
+                    "real time: {:.1} planning iterations per simulated second; the simulation lagged the clock by at most {:.3} s",
+                    stats.iterations as f64 / stats.simulated.max(1e-9),
+                    lag
+                );
+            }
             if !final_metrics.is_empty() {
                 let shown: Vec<String> = final_metrics
                     .iter()

@@ -18,9 +18,8 @@
 use mujoco_rs::prelude::{MjData, MjModel};
 use nalgebra::{DMatrix, DVector};
 
-use super::workers::parallel;
-use super::{Data, MpcError, Planner, PlannerSettings, Reward};
-use crate::envs::mujoco::STATE_INTEGRATION as STATE;
+use super::workers::{parallel, StartState};
+use super::{Data, MpcError, Planner, PlannerSettings, Policy, Reward};
 
 /// Finite-difference step on states and controls.
 const EPS: f64 = 1e-6;
@@ -106,7 +105,7 @@ struct Derivatives {
 
 /// The planner's feedback policy around its nominal trajectory.
 #[derive(Clone, Debug, Default)]
-struct Policy {
+struct FeedbackPlan {
     /// Start of the first planning step.
     start: f64,
     /// `T` controls held over one planning step each.
@@ -130,7 +129,7 @@ pub struct Ilqg<'m> {
     sub: usize,
     /// Planning steps over the horizon.
     steps: usize,
-    policy: Policy,
+    policy: FeedbackPlan,
     workers: Vec<Data<'m>>,
     /// Levenberg–Marquardt regularisation of the control Hessian.
     mu: f64,
@@ -157,9 +156,9 @@ impl<'m> Ilqg<'m> {
             ranges: model.actuator_ctrlrange().to_vec(),
             sub,
             steps,
-            policy: Policy {
+            policy: FeedbackPlan {
                 controls: vec![initial.to_vec(); steps],
-                ..Policy::default()
+                ..FeedbackPlan::default()
             },
             workers,
             mu: 1e-2,
@@ -177,15 +176,6 @@ impl<'m> Ilqg<'m> {
     fn nx(&self) -> usize {
         let m = self.model.ffi();
         2 * m.nv as usize + m.na as usize
-    }
-
-    fn clamp(&self, u: &mut [f64]) {
-        for (v, &[lo, hi]) in u.iter_mut().zip(&self.ranges) {
-            // a range of [0, 0] means "unlimited" to MuJoCo
-            if hi > lo {
-                *v = v.clamp(lo, hi);
-            }
-        }
     }
 
     /// The old nominal's controls re-timed to start at `now`, held after
@@ -255,7 +245,7 @@ impl Feedback<'_> {
 fn rollout(
     planner: &Ilqg,
     data: &mut Data,
-    state: &Data,
+    state: &StartState,
     controls: &[Vec<f64>],
     feedback: Option<Feedback>,
     reward: &Reward,
@@ -266,7 +256,7 @@ fn rollout(
         states: Vec::with_capacity(controls.len() + 1),
         total: 0.0,
     };
-    if data.copy_state_from_data(state, STATE).is_err() {
+    if !state.load(data) {
         out.total = f64::NEG_INFINITY;
         return out;
     }
@@ -282,7 +272,7 @@ fn rollout(
                     Point::of(data)
                 };
                 f.correct(planner.model, i, s as f64 / planner.sub as f64, &x, &mut u);
-                planner.clamp(&mut u);
+                clamp_to(&planner.ranges, &mut u);
             }
             if s == 0 {
                 out.controls.push(u.clone());
@@ -315,7 +305,7 @@ fn term_costs(data: &mut Data, p: &Point, u: &[f64], reward: &Reward, out: &mut 
 fn derivatives(
     planner: &Ilqg,
     data: &mut Data,
-    state: &Data,
+    state: &StartState,
     i: usize,
     reward: &Reward,
 ) -> Derivatives {
@@ -325,7 +315,7 @@ fn derivatives(
     let nu = if terminal { 0 } else { p.controls[0].len() };
     let u = &p.controls[i.min(p.controls.len() - 1)];
     let h = planner.sub as f64 * model.opt().timestep;
-    let _ = data.copy_state_from_data(state, STATE);
+    state.load(data);
     let x = &p.states[i];
     let next = |data: &mut Data, x: &Point, u: &[f64]| {
         x.load(data);
@@ -447,8 +437,9 @@ fn backward(
     Some((ks, gains))
 }
 
-impl Planner for Ilqg<'_> {
-    fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError> {
+impl<'m> Planner<'m> for Ilqg<'m> {
+    fn iterate(&mut self, now: &Data, reward: &Reward) -> Result<(), MpcError> {
+        let state = &StartState::of(now);
         let controls = self.shifted_controls(state.time());
         let mut workers = std::mem::take(&mut self.workers);
         let nominal = rollout(self, &mut workers[0], state, &controls, None, reward);
@@ -534,22 +525,16 @@ impl Planner for Ilqg<'_> {
     }
 
     fn action(&self, state: &Data, u: &mut [f64]) {
-        let p = &self.policy;
-        let h = self.sub as f64 * self.model.opt().timestep;
-        let s = ((state.time() - p.start) / h).max(0.0);
-        let i = (s.floor() as usize).min(p.controls.len() - 1);
-        u.copy_from_slice(&p.controls[i]);
-        if i < p.gains.len() && i < p.drift.len() {
-            let f = Feedback {
-                steps: None,
-                gains: &p.gains,
-                states: &p.states,
-                drift: &p.drift,
-                alpha: 0.0,
-            };
-            f.correct(self.model, i, (s - i as f64).min(1.0), &Point::of(state), u);
-            self.clamp(u);
-        }
+        apply_feedback(self.model, &self.ranges, self.sub, &self.policy, state, u);
+    }
+
+    fn policy(&self) -> Box<dyn Policy + 'm> {
+        Box::new(DetachedPolicy {
+            model: self.model,
+            ranges: self.ranges.clone(),
+            sub: self.sub,
+            plan: self.policy.clone(),
+        })
     }
 
     fn nominal_return(&self) -> f64 {
@@ -558,5 +543,56 @@ impl Planner for Ilqg<'_> {
 
     fn rollout_steps(&self) -> u64 {
         self.rollout_steps
+    }
+}
+
+/// The feedback plan's controls in `state`: the nominal control of the
+/// planning step `state` is in, corrected by the gains towards the nominal
+/// state there, clamped to the ranges.
+fn apply_feedback(
+    model: &MjModel,
+    ranges: &[[f64; 2]],
+    sub: usize,
+    p: &FeedbackPlan,
+    state: &Data,
+    u: &mut [f64],
+) {
+    let h = sub as f64 * model.opt().timestep;
+    let s = ((state.time() - p.start) / h).max(0.0);
+    let i = (s.floor() as usize).min(p.controls.len() - 1);
+    u.copy_from_slice(&p.controls[i]);
+    if i < p.gains.len() && i < p.drift.len() {
+        let f = Feedback {
+            steps: None,
+            gains: &p.gains,
+            states: &p.states,
+            drift: &p.drift,
+            alpha: 0.0,
+        };
+        f.correct(model, i, (s - i as f64).min(1.0), &Point::of(state), u);
+        clamp_to(ranges, u);
+    }
+}
+
+/// The plan and what applying it needs, apart from the planner.
+struct DetachedPolicy<'m> {
+    model: &'m MjModel,
+    ranges: Vec<[f64; 2]>,
+    sub: usize,
+    plan: FeedbackPlan,
+}
+
+impl Policy for DetachedPolicy<'_> {
+    fn action(&self, state: &Data, u: &mut [f64]) {
+        apply_feedback(self.model, &self.ranges, self.sub, &self.plan, state, u);
+    }
+}
+
+fn clamp_to(ranges: &[[f64; 2]], u: &mut [f64]) {
+    for (v, &[lo, hi]) in u.iter_mut().zip(ranges) {
+        // a range of [0, 0] means "unlimited" to MuJoCo
+        if hi > lo {
+            *v = v.clamp(lo, hi);
+        }
     }
 }

@@ -9,27 +9,36 @@
 //!    `execute_plan`;
 //! 2. the robot turns one plan into a [`Reward`]: its default terms, with
 //!    the calls applied on top, each a closure over the simulation state;
-//! 3. a [`Planner`] improves its plan from the current state: predictive
-//!    sampling ([`sampling::PredictiveSampling`], the default) rolls
-//!    candidate control splines out in parallel, one `MjData` per worker,
-//!    evaluating the reward closure at every rollout step, and keeps the
-//!    best; iLQG ([`ilqg::Ilqg`], `method = "ilqg"`) linearises around its
-//!    nominal and returns a feedback policy;
-//! 4. the receding-horizon loop applies the plan for one control
-//!    interval to the real simulation, records every term's weighted value,
-//!    and plans again.
+//! 3. a [`Planner`] improves its plan from the current state, rolling out
+//!    on the [`planning_model`] (coarser step, simpler contacts) while the
+//!    simulation keeps its own: predictive sampling
+//!    ([`sampling::PredictiveSampling`], the default) rolls candidate
+//!    control splines out in parallel, one `MjData` per worker, evaluating
+//!    the reward closure at every rollout step, and keeps the best; the
+//!    cross-entropy method ([`cross_entropy::CrossEntropy`], `method =
+//!    "cem"`) refits a sampling distribution to the best few; iLQG
+//!    ([`ilqg::Ilqg`], `method = "ilqg"`) linearises around its nominal and
+//!    returns a feedback policy;
+//! 4. the receding-horizon loop ([`run_programs`]) applies the plan for
+//!    one control interval to the simulation, records every term's weighted
+//!    value, and plans again — deterministically; the real-time loop
+//!    ([`run_realtime`]) instead simulates at wall-clock speed while the
+//!    planner iterates on another thread, as MuJoCo MPC's agent does.
 //!
 //! After a run, [`video`] can redraw the recorded trajectory offscreen.
 
+pub mod cross_entropy;
 pub mod ilqg;
 pub mod planner;
+pub mod realtime;
 pub mod run;
 pub mod sampling;
 pub mod spline;
 pub mod video;
 mod workers;
 
-pub use planner::{Method, Planner, PlannerSettings};
+pub use planner::{planner, planning_model, Cone, Method, Planner, PlannerSettings, Policy};
+pub use realtime::{run_realtime, RealtimeStats};
 pub use run::{run_programs, RunStats};
 
 pub use crate::envs::mujoco::{Data, MujocoError, Reward, Term, Trajectory};

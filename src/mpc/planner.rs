@@ -3,24 +3,115 @@
 use mujoco_rs::prelude::MjModel;
 use serde::{Deserialize, Serialize};
 
+use super::cross_entropy::CrossEntropy;
+use super::ilqg::Ilqg;
+use super::sampling::PredictiveSampling;
+use super::spline::Spline;
 use super::{Data, MpcError, Reward, SettingsError};
 use crate::envs::Robot;
 
 /// A receding-horizon planner: from the current state, improve the plan;
 /// then say which controls to apply in a state. Predictive sampling
-/// ([`PredictiveSampling`](super::sampling::PredictiveSampling)) and iLQG
-/// ([`Ilqg`](super::ilqg::Ilqg)) implement it; the cross-entropy method
-/// would implement the same calls.
-pub trait Planner {
-    /// One planning iteration from `state` under `reward`.
+/// ([`PredictiveSampling`](super::sampling::PredictiveSampling)), the
+/// cross-entropy method ([`CrossEntropy`]) and iLQG
+/// ([`Ilqg`](super::ilqg::Ilqg)) implement it.
+///
+/// `'m` is the planning model's lifetime: a [`Policy`] taken from the
+/// planner may refer to it, and outlives the planner's next iteration.
+pub trait Planner<'m> {
+    /// One planning iteration from `state` under `reward`. `state` may
+    /// belong to another model of the same layout: the simulated model,
+    /// when the planner plans on a coarser one ([`planning_model`]).
     fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError>;
     /// The plan's controls in `state` (at its time) into `u`. A sampling
     /// planner reads only the time; a feedback policy reads the state too.
     fn action(&self, state: &Data, u: &mut [f64]);
+    /// The current plan, detached, for another thread to apply while this
+    /// planner goes on iterating (the real-time mode).
+    fn policy(&self) -> Box<dyn Policy + 'm>;
     /// Return of the nominal plan at the last iteration (for reports).
     fn nominal_return(&self) -> f64;
     /// Physics steps taken in rollouts and derivatives so far.
     fn rollout_steps(&self) -> u64;
+}
+
+/// A plan's controls as a function of the state, detached from the
+/// planner that made it.
+pub trait Policy: Send {
+    /// The controls in `state` (at its time) into `u`.
+    fn action(&self, state: &Data, u: &mut [f64]);
+}
+
+impl Policy for Spline {
+    fn action(&self, state: &Data, u: &mut [f64]) {
+        self.eval(state.time(), u);
+    }
+}
+
+/// The planner `settings.method` names, planning on `model` from a nominal
+/// that holds `initial`.
+pub fn planner<'m>(
+    model: &'m MjModel,
+    settings: &PlannerSettings,
+    initial: &[f64],
+    seed: u64,
+) -> Result<Box<dyn Planner<'m> + Send + 'm>, MpcError> {
+    Ok(match settings.method {
+        Method::Sampling => Box::new(PredictiveSampling::new(
+            model,
+            settings.clone(),
+            initial,
+            seed,
+        )?),
+        Method::Cem => Box::new(CrossEntropy::new(model, settings.clone(), initial, seed)?),
+        Method::Ilqg => Box::new(Ilqg::new(model, settings.clone(), initial)?),
+    })
+}
+
+/// The model the planner rolls out on: the simulated model, with the
+/// settings' planning time step if they set one. Only options change, so
+/// the two share a layout and a state copies from one to the other.
+///
+/// MuJoCo MPC plans on a model that may differ from the one it controls;
+/// here the differences are the time step, the friction cone and the
+/// contacts' dimensionality. Doubling
+/// the step halves a rollout's steps; with the hand gripping, the elliptic
+/// cone's Hessian update is 41% of a step (`perf`, lift-apple), which a
+/// pyramidal cone does without (BENCHMARKS.md, "MPC in real time").
+pub fn planning_model(model: &MjModel, settings: &PlannerSettings) -> MjModel {
+    use mujoco_rs::mujoco_c::mjtCone;
+    let mut planning = model.clone();
+    if settings.planning_timestep > 0.0 {
+        planning.opt_mut().timestep = settings.planning_timestep;
+    }
+    match settings.planning_cone {
+        Cone::Model => {}
+        Cone::Pyramidal => planning.opt_mut().cone = mjtCone::mjCONE_PYRAMIDAL as i32,
+        Cone::Elliptic => planning.opt_mut().cone = mjtCone::mjCONE_ELLIPTIC as i32,
+    }
+    if settings.planning_condim > 0 {
+        let cap = settings.planning_condim as i32;
+        // SAFETY: every value written is a valid contact dimensionality
+        // (1, 3, 4 or 6, checked by `validate`), which is what MuJoCo
+        // indexes by.
+        for c in unsafe { planning.geom_condim_mut() } {
+            *c = (*c).min(cap);
+        }
+    }
+    planning
+}
+
+/// The friction cone the planning model uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Cone {
+    /// The simulated model's own.
+    #[default]
+    Model,
+    /// Pyramidal: the cheap one.
+    Pyramidal,
+    /// Elliptic.
+    Elliptic,
 }
 
 /// Which planner runs.
@@ -30,6 +121,9 @@ pub enum Method {
     /// Predictive sampling: noisy spline candidates, the best kept.
     #[default]
     Sampling,
+    /// The cross-entropy method: candidates drawn around a mean spline
+    /// whose spread shrinks to that of the best few (the elites).
+    Cem,
     /// iLQG: finite-difference derivatives, a backward pass, a line
     /// search, and a feedback policy.
     Ilqg,
@@ -50,7 +144,7 @@ pub enum Method {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerSettings {
-    /// The planner: `"sampling"` or `"ilqg"`.
+    /// The planner: `"sampling"`, `"cem"` or `"ilqg"`.
     pub method: Method,
     /// Rollouts per iteration, the unchanged nominal included.
     pub samples: usize,
@@ -66,6 +160,22 @@ pub struct PlannerSettings {
     /// iLQG only: the time each control is held in its plan (s), as MuJoCo
     /// MPC's `agent_timestep`; derivatives are taken once per such step.
     pub ilqg_step: f64,
+    /// The planning model's time step (s); 0 plans on the simulated
+    /// model's own ([`planning_model`]).
+    pub planning_timestep: f64,
+    /// The planning model's friction cone: `"model"` (the simulated
+    /// model's own), `"pyramidal"` or `"elliptic"`.
+    pub planning_cone: Cone,
+    /// The planning model's largest contact dimensionality: 0 keeps the
+    /// simulated model's; 3 drops torsional and rolling friction (condim
+    /// 6 and 4), 1 all friction.
+    pub planning_condim: usize,
+    /// Cross-entropy only: candidates the next mean and spread are taken
+    /// from.
+    pub elites: usize,
+    /// Cross-entropy only: the smallest spread, as a fraction of each
+    /// control's range, so the search never stops exploring.
+    pub min_noise: f64,
     /// Worker threads for rollouts (0: one per core).
     pub threads: usize,
 }
@@ -73,6 +183,13 @@ pub struct PlannerSettings {
 /// Each robot's default settings. The quadruped's horizon and few spline
 /// points are close to MuJoCo MPC's quadruped task; the hand needs a
 /// knot more and wider noise to find grasps.
+///
+/// Both plan on a 4 ms step, twice the simulated one. The hand's planning
+/// model also has pyramidal friction cones and no torsional or rolling
+/// friction: with the hand gripping, the elliptic cone's Hessian update was
+/// 41% of a step. Predictive sampling stays the method: the cross-entropy
+/// method with 16 candidates lifted the apple in 0 of 2 seeds where
+/// sampling with 24 lifts it (BENCHMARKS.md, "MPC in real time").
 pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
     (
         Robot::Quadruped,
@@ -83,6 +200,11 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
             noise: 0.04,
             control_interval: 0.02,
             ilqg_step: 0.01,
+            planning_timestep: 0.004,
+            planning_cone: Cone::Model,
+            planning_condim: 0,
+            elites: 4,
+            min_noise: 0.01,
             threads: 0,
             method: Method::Sampling,
         },
@@ -96,6 +218,11 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
             noise: 0.06,
             control_interval: 0.02,
             ilqg_step: 0.01,
+            planning_timestep: 0.004,
+            planning_cone: Cone::Pyramidal,
+            planning_condim: 3,
+            elites: 4,
+            min_noise: 0.01,
             threads: 0,
             method: Method::Sampling,
         },
@@ -152,6 +279,21 @@ impl PlannerSettings {
         }
         if !(self.control_interval.is_finite() && self.control_interval > 0.0) {
             return bad("control_interval", "positive");
+        }
+        if !(self.planning_timestep.is_finite() && self.planning_timestep >= 0.0) {
+            return bad("planning_timestep", "zero (the model's own) or positive");
+        }
+        if self.planning_timestep > self.control_interval {
+            return bad("planning_timestep", "at most the control interval");
+        }
+        if !matches!(self.planning_condim, 0 | 1 | 3 | 4 | 6) {
+            return bad("planning_condim", "0 (the model's own), 1, 3, 4 or 6");
+        }
+        if self.elites < 1 || self.elites > self.samples {
+            return bad("elites", "at least 1 and at most the samples");
+        }
+        if !(self.min_noise.is_finite() && self.min_noise >= 0.0) {
+            return bad("min_noise", "non-negative");
         }
         if !(self.ilqg_step.is_finite() && self.ilqg_step > 0.0 && self.ilqg_step <= self.horizon) {
             return bad("ilqg_step", "positive and at most the horizon");

@@ -8,9 +8,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::spline::Spline;
-use super::workers::parallel;
-use super::{Data, MpcError, Planner, PlannerSettings, Reward, SettingsError};
-use crate::envs::mujoco::STATE_INTEGRATION as STATE;
+use super::workers::{parallel, StartState};
+use super::{Data, MpcError, Planner, PlannerSettings, Policy, Reward, SettingsError};
 use crate::rng::gaussian;
 
 /// The planner. It borrows the model, and keeps one `MjData` per worker
@@ -37,18 +36,7 @@ impl<'m> PredictiveSampling<'m> {
         seed: u64,
     ) -> Result<Self, MpcError> {
         settings.validate_start(model, initial)?;
-        let ranges = model.actuator_ctrlrange().to_vec();
-        // Noise is a fraction of each range and every sample is clamped
-        // into it, so an actuator without one would never move.
-        if let Some(j) = ranges
-            .iter()
-            .position(|&[lo, hi]| hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater))
-        {
-            let name = model
-                .id_to_name(MjtObjBase::mjOBJ_ACTUATOR, j)
-                .map_or_else(|| format!("#{j}"), |n| format!("`{n}`"));
-            return Err(SettingsError::NoControlRange { actuator: name }.into());
-        }
+        let ranges = control_ranges(model)?;
         let spacing = settings.horizon / (settings.knots - 1) as f64;
         let nominal = Spline::constant(0.0, spacing, settings.knots, initial);
         let workers = (0..settings.workers())
@@ -89,17 +77,39 @@ impl<'m> PredictiveSampling<'m> {
     }
 }
 
+/// Every actuator's control range. Noise is a fraction of each range and
+/// every sample is clamped into it, so an actuator without one would never
+/// move: that is an error naming it.
+pub(super) fn control_ranges(model: &MjModel) -> Result<Vec<[f64; 2]>, MpcError> {
+    let ranges = model.actuator_ctrlrange().to_vec();
+    if let Some(j) = ranges
+        .iter()
+        .position(|&[lo, hi]| hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater))
+    {
+        let name = model
+            .id_to_name(MjtObjBase::mjOBJ_ACTUATOR, j)
+            .map_or_else(|| format!("#{j}"), |n| format!("`{n}`"));
+        return Err(SettingsError::NoControlRange { actuator: name }.into());
+    }
+    Ok(ranges)
+}
+
+/// Rollout steps over the horizon on `model`.
+pub(super) fn horizon_steps(model: &MjModel, settings: &PlannerSettings) -> usize {
+    (settings.horizon / model.opt().timestep).round().max(1.0) as usize
+}
+
 /// Roll `plan` out from `state` in `data` for `steps` steps; the summed
 /// reward times the time step, or −∞ when the state blows up.
-fn rollout(
+pub(super) fn rollout(
     data: &mut Data,
-    state: &Data,
+    state: &StartState,
     plan: &Spline,
     reward: &Reward,
     steps: usize,
     dt: f64,
 ) -> f64 {
-    if data.copy_state_from_data(state, STATE).is_err() {
+    if !state.load(data) {
         return f64::NEG_INFINITY;
     }
     let mut total = 0.0;
@@ -117,14 +127,15 @@ fn rollout(
     }
 }
 
-impl Planner for PredictiveSampling<'_> {
+impl<'m> Planner<'m> for PredictiveSampling<'m> {
     fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError> {
         let dt = self.model.opt().timestep;
-        let steps = (self.settings.horizon / dt).round().max(1.0) as usize;
+        let steps = horizon_steps(self.model, &self.settings);
         self.sample_candidates(state.time());
         let candidates = &self.candidates;
+        let start = StartState::of(state);
         self.returns = parallel(&mut self.workers, candidates.len(), |data, i| {
-            rollout(data, state, &candidates[i], reward, steps, dt)
+            rollout(data, &start, &candidates[i], reward, steps, dt)
         })?;
         self.rollout_steps += (steps * self.candidates.len()) as u64;
         let (best, &value) = self
@@ -143,6 +154,10 @@ impl Planner for PredictiveSampling<'_> {
 
     fn action(&self, state: &Data, u: &mut [f64]) {
         self.nominal.eval(state.time(), u);
+    }
+
+    fn policy(&self) -> Box<dyn Policy + 'm> {
+        Box::new(self.nominal.clone())
     }
 
     fn nominal_return(&self) -> f64 {

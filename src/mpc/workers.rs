@@ -3,6 +3,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::{Data, MpcError};
+use crate::envs::mujoco::STATE_INTEGRATION as STATE;
 
 /// Run `job(worker, index)` for every index in `0..n`, spread over the
 /// workers; the results in index order, or an error if a worker panicked.
@@ -42,4 +43,40 @@ pub(super) fn parallel<'m, T: Send>(
     }
     parts.sort_by_key(|p| p.0);
     Ok(parts.into_iter().map(|p| p.1).collect())
+}
+
+/// The state a planning iteration starts from, read once from the
+/// simulation and written into a worker's data before each rollout.
+///
+/// Through `mj_getState`/`mj_setState` rather than `mj_copyState`: the
+/// latter needs the two models' layouts identical, and a planning model
+/// may differ from the simulated one in its geoms' contact dimensions,
+/// which are part of the layout. The integration state itself has the
+/// same size in both.
+pub(super) struct StartState {
+    values: Vec<f64>,
+    time: f64,
+}
+
+impl StartState {
+    /// The integration state of `data`.
+    pub fn of(data: &Data) -> StartState {
+        let mut values = vec![0.0; data.model().state_size(STATE)];
+        data.read_state_into(STATE, &mut values);
+        StartState {
+            values,
+            time: data.time(),
+        }
+    }
+
+    /// Its simulated time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Put this state into `data`; false if `data`'s model has another
+    /// state size.
+    pub fn load(&self, data: &mut Data) -> bool {
+        data.set_state(&self.values, STATE).is_ok()
+    }
 }

@@ -337,3 +337,41 @@ fn generate_never_replaces_a_program_without_force_and_a_failed_run_keeps_the_go
     assert!(forced.status.success());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--simulate`: each turn's plans run on the robot in real time, the
+/// second turn going on from where the first left it.
+#[test]
+fn chat_simulates_each_turn_in_real_time() {
+    let dir = temp_dir("chat-simulate");
+    let mut child = lingo()
+        .args(["chat", "--robot", "quadruped", "--simulate"])
+        .current_dir(&dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"Lift front right paw\nHigher\n")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        stdout
+            .matches("in real time (")
+            .filter(|_| stdout.contains("planning iterations per simulated second"))
+            .count(),
+        2,
+        "{stdout}"
+    );
+    assert_eq!(stdout.matches("now: torso_x").count(), 2, "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
