@@ -187,9 +187,10 @@ pub struct PlannerSettings {
 /// Both plan on a 4 ms step, twice the simulated one. The hand's planning
 /// model also has pyramidal friction cones and no torsional or rolling
 /// friction: with the hand gripping, the elliptic cone's Hessian update was
-/// 41% of a step. Predictive sampling stays the method: the cross-entropy
-/// method with 16 candidates lifted the apple in 0 of 2 seeds where
-/// sampling with 24 lifts it (BENCHMARKS.md, "MPC in real time").
+/// 41% of a step. The hand samples 16 candidates, not 24. Predictive
+/// sampling stays the method: the cross-entropy method with 16 candidates
+/// lifted the apple in 0 of 2 seeds where sampling with 16 lifts it in
+/// both (BENCHMARKS.md, "MPC in real time").
 pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
     (
         Robot::Quadruped,
@@ -212,7 +213,7 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
     (
         Robot::Manipulator,
         PlannerSettings {
-            samples: 24,
+            samples: 16,
             knots: 4,
             horizon: 0.4,
             noise: 0.06,
