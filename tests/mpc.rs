@@ -394,28 +394,9 @@ fn product(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
 #[test]
 fn ilqg_swings_a_pendulum_to_its_target_and_holds_it() {
     use lingo::mpc::ilqg::Ilqg;
-    use lingo::mpc::{Planner, Reward, Term};
-    use mujoco_rs::prelude::{MjData, MjModel};
-    let model = MjModel::from_xml_string(
-        r#"<mujoco><option timestep="0.005"/><worldbody><body>
-             <joint name="j" axis="0 1 0" damping="0.05"/>
-             <geom type="capsule" fromto="0 0 0 0 0 -0.3" size="0.02" mass="1"/>
-           </body></worldbody>
-           <actuator><motor joint="j" ctrlrange="-2 2"/></actuator></mujoco>"#,
-    )
-    .unwrap();
-    let reward = Reward::new(vec![
-        Term {
-            name: "angle".into(),
-            weight: 1.0,
-            residual: Box::new(|d| (d.qpos()[0] - 1.0).powi(2)),
-        },
-        Term {
-            name: "speed".into(),
-            weight: 0.01,
-            residual: Box::new(|d| d.qvel()[0].powi(2)),
-        },
-    ]);
+    use lingo::mpc::Planner;
+    use mujoco_rs::prelude::MjData;
+    let (model, reward) = pendulum();
     let settings = PlannerSettings::for_robot(Robot::Quadruped)
         .with_toml("method = \"ilqg\"\nhorizon = 0.5\nthreads = 1")
         .unwrap();

@@ -9,20 +9,18 @@
 //! iteration, not of the mean: the mean of two good grasps can be a bad
 //! one, and the best candidate has at least been rolled out.
 
-use mujoco_rs::prelude::{MjData, MjModel};
+use mujoco_rs::prelude::MjModel;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::sampling::{control_ranges, horizon_steps, rollout};
+use super::sampling::{constant_plan, control_ranges, Rollouts};
 use super::spline::Spline;
-use super::workers::{parallel, StartState};
 use super::{Data, MpcError, Planner, PlannerSettings, Policy, Reward};
 use crate::rng::gaussian;
 
 /// The planner. It borrows the model, and keeps one `MjData` per worker
 /// so rollouts never allocate.
 pub struct CrossEntropy<'m> {
-    model: &'m MjModel,
     settings: PlannerSettings,
     ranges: Vec<[f64; 2]>,
     /// The sampling distribution's mean.
@@ -31,11 +29,9 @@ pub struct CrossEntropy<'m> {
     spread: Vec<f64>,
     /// The best candidate of the last iteration: the plan applied.
     best: Spline,
-    candidates: Vec<Spline>,
-    workers: Vec<Data<'m>>,
+    rollouts: Rollouts<'m>,
     rng: ChaCha8Rng,
     nominal_return: f64,
-    rollout_steps: u64,
 }
 
 impl<'m> CrossEntropy<'m> {
@@ -49,29 +45,22 @@ impl<'m> CrossEntropy<'m> {
     ) -> Result<Self, MpcError> {
         settings.validate_start(model, initial)?;
         let ranges = control_ranges(model)?;
-        let spacing = settings.horizon / (settings.knots - 1) as f64;
-        let mean = Spline::constant(0.0, spacing, settings.knots, initial);
+        let mean = constant_plan(&settings, initial);
         let spread = (0..mean.values.len())
             .map(|j| {
                 let [lo, hi] = ranges[j % mean.nu];
                 settings.noise * (hi - lo)
             })
             .collect();
-        let workers = (0..settings.workers())
-            .map(|_| MjData::new(model))
-            .collect();
         Ok(Self {
-            model,
-            candidates: vec![mean.clone(); settings.samples],
+            rollouts: Rollouts::new(model, &settings, &mean),
             best: mean.clone(),
             mean,
             spread,
             ranges,
-            workers,
             rng: ChaCha8Rng::seed_from_u64(seed),
             settings,
             nominal_return: 0.0,
-            rollout_steps: 0,
         })
     }
 
@@ -86,7 +75,7 @@ impl<'m> CrossEntropy<'m> {
         self.mean = self.mean.shifted(now);
         self.best = self.best.shifted(now);
         let nu = self.mean.nu;
-        for (i, c) in self.candidates.iter_mut().enumerate() {
+        for (i, c) in self.rollouts.candidates.iter_mut().enumerate() {
             if i == 0 {
                 c.clone_from(&self.best);
                 continue;
@@ -107,15 +96,12 @@ impl<'m> CrossEntropy<'m> {
     fn refit(&mut self, elites: &[usize]) {
         let nu = self.mean.nu;
         let n = elites.len() as f64;
+        let candidates = &self.rollouts.candidates;
         for j in 0..self.mean.values.len() {
-            let mean = elites
-                .iter()
-                .map(|&e| self.candidates[e].values[j])
-                .sum::<f64>()
-                / n;
+            let mean = elites.iter().map(|&e| candidates[e].values[j]).sum::<f64>() / n;
             let var = elites
                 .iter()
-                .map(|&e| (self.candidates[e].values[j] - mean).powi(2))
+                .map(|&e| (candidates[e].values[j] - mean).powi(2))
                 .sum::<f64>()
                 / n;
             let [lo, hi] = self.ranges[j % nu];
@@ -131,15 +117,8 @@ impl<'m> CrossEntropy<'m> {
 
 impl<'m> Planner<'m> for CrossEntropy<'m> {
     fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError> {
-        let dt = self.model.opt().timestep;
-        let steps = horizon_steps(self.model, &self.settings);
         self.sample_candidates(state.time());
-        let candidates = &self.candidates;
-        let start = StartState::of(state);
-        let returns = parallel(&mut self.workers, candidates.len(), |data, i| {
-            rollout(data, &start, &candidates[i], reward, steps, dt)
-        })?;
-        self.rollout_steps += (steps * self.candidates.len()) as u64;
+        let returns = self.rollouts.run(state, reward)?;
         let mut order: Vec<usize> = (0..returns.len()).collect();
         // Best first; ties keep index order, so the run is deterministic.
         order.sort_by(|&a, &b| returns[b].total_cmp(&returns[a]));
@@ -147,7 +126,7 @@ impl<'m> Planner<'m> for CrossEntropy<'m> {
         if !value.is_finite() {
             return Err(MpcError::Diverged { time: state.time() });
         }
-        self.best = self.candidates[order[0]].clone();
+        self.best = self.rollouts.candidates[order[0]].clone();
         self.nominal_return = value;
         let elites: Vec<usize> = order
             .into_iter()
@@ -171,6 +150,6 @@ impl<'m> Planner<'m> for CrossEntropy<'m> {
     }
 
     fn rollout_steps(&self) -> u64 {
-        self.rollout_steps
+        self.rollouts.steps_taken
     }
 }

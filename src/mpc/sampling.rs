@@ -15,16 +15,12 @@ use crate::rng::gaussian;
 /// The planner. It borrows the model, and keeps one `MjData` per worker
 /// so rollouts never allocate.
 pub struct PredictiveSampling<'m> {
-    model: &'m MjModel,
     settings: PlannerSettings,
     ranges: Vec<[f64; 2]>,
     nominal: Spline,
-    candidates: Vec<Spline>,
-    returns: Vec<f64>,
-    workers: Vec<Data<'m>>,
+    rollouts: Rollouts<'m>,
     rng: ChaCha8Rng,
     nominal_return: f64,
-    rollout_steps: u64,
 }
 
 impl<'m> PredictiveSampling<'m> {
@@ -36,23 +32,14 @@ impl<'m> PredictiveSampling<'m> {
         seed: u64,
     ) -> Result<Self, MpcError> {
         settings.validate_start(model, initial)?;
-        let ranges = control_ranges(model)?;
-        let spacing = settings.horizon / (settings.knots - 1) as f64;
-        let nominal = Spline::constant(0.0, spacing, settings.knots, initial);
-        let workers = (0..settings.workers())
-            .map(|_| MjData::new(model))
-            .collect();
+        let nominal = constant_plan(&settings, initial);
         Ok(Self {
-            model,
-            candidates: vec![nominal.clone(); settings.samples],
-            returns: vec![0.0; settings.samples],
+            ranges: control_ranges(model)?,
+            rollouts: Rollouts::new(model, &settings, &nominal),
             nominal,
-            ranges,
-            workers,
             rng: ChaCha8Rng::seed_from_u64(seed),
             settings,
             nominal_return: 0.0,
-            rollout_steps: 0,
         })
     }
 
@@ -64,7 +51,7 @@ impl<'m> PredictiveSampling<'m> {
     fn sample_candidates(&mut self, now: f64) {
         self.nominal = self.nominal.shifted(now);
         let nu = self.nominal.nu;
-        for (i, c) in self.candidates.iter_mut().enumerate() {
+        for (i, c) in self.rollouts.candidates.iter_mut().enumerate() {
             c.clone_from(&self.nominal);
             if i == 0 {
                 continue;
@@ -74,6 +61,52 @@ impl<'m> PredictiveSampling<'m> {
                 *v = (*v + gaussian(&mut self.rng) * self.settings.noise * (hi - lo)).clamp(lo, hi);
             }
         }
+    }
+}
+
+/// The spline holding `initial` at every one of the settings' knots.
+pub(super) fn constant_plan(settings: &PlannerSettings, initial: &[f64]) -> Spline {
+    let spacing = settings.horizon / (settings.knots - 1) as f64;
+    Spline::constant(0.0, spacing, settings.knots, initial)
+}
+
+/// Candidate splines and the workers that roll them out, one `MjData`
+/// each: what predictive sampling and the cross-entropy method share.
+pub(super) struct Rollouts<'m> {
+    model: &'m MjModel,
+    /// The candidates of the next (or last) iteration.
+    pub candidates: Vec<Spline>,
+    workers: Vec<Data<'m>>,
+    steps: usize,
+    /// Physics steps taken so far.
+    pub steps_taken: u64,
+}
+
+impl<'m> Rollouts<'m> {
+    /// `settings.samples` copies of `plan`, and the settings' workers.
+    pub fn new(model: &'m MjModel, settings: &PlannerSettings, plan: &Spline) -> Self {
+        Rollouts {
+            model,
+            candidates: vec![plan.clone(); settings.samples],
+            workers: (0..settings.workers())
+                .map(|_| MjData::new(model))
+                .collect(),
+            steps: (settings.horizon / model.opt().timestep).round().max(1.0) as usize,
+            steps_taken: 0,
+        }
+    }
+
+    /// Every candidate rolled out from `state` over the horizon; their
+    /// returns in candidate order.
+    pub fn run(&mut self, state: &Data, reward: &Reward) -> Result<Vec<f64>, MpcError> {
+        let (dt, steps) = (self.model.opt().timestep, self.steps);
+        let start = StartState::of(state);
+        let candidates = &self.candidates;
+        let returns = parallel(&mut self.workers, candidates.len(), |data, i| {
+            rollout(data, &start, &candidates[i], reward, steps, dt)
+        })?;
+        self.steps_taken += (steps * candidates.len()) as u64;
+        Ok(returns)
     }
 }
 
@@ -94,14 +127,9 @@ pub(super) fn control_ranges(model: &MjModel) -> Result<Vec<[f64; 2]>, MpcError>
     Ok(ranges)
 }
 
-/// Rollout steps over the horizon on `model`.
-pub(super) fn horizon_steps(model: &MjModel, settings: &PlannerSettings) -> usize {
-    (settings.horizon / model.opt().timestep).round().max(1.0) as usize
-}
-
 /// Roll `plan` out from `state` in `data` for `steps` steps; the summed
 /// reward times the time step, or −∞ when the state blows up.
-pub(super) fn rollout(
+fn rollout(
     data: &mut Data,
     state: &StartState,
     plan: &Spline,
@@ -129,17 +157,9 @@ pub(super) fn rollout(
 
 impl<'m> Planner<'m> for PredictiveSampling<'m> {
     fn iterate(&mut self, state: &Data, reward: &Reward) -> Result<(), MpcError> {
-        let dt = self.model.opt().timestep;
-        let steps = horizon_steps(self.model, &self.settings);
         self.sample_candidates(state.time());
-        let candidates = &self.candidates;
-        let start = StartState::of(state);
-        self.returns = parallel(&mut self.workers, candidates.len(), |data, i| {
-            rollout(data, &start, &candidates[i], reward, steps, dt)
-        })?;
-        self.rollout_steps += (steps * self.candidates.len()) as u64;
-        let (best, &value) = self
-            .returns
+        let returns = self.rollouts.run(state, reward)?;
+        let (best, &value) = returns
             .iter()
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(b.1))
@@ -147,7 +167,7 @@ impl<'m> Planner<'m> for PredictiveSampling<'m> {
         if !value.is_finite() {
             return Err(MpcError::Diverged { time: state.time() });
         }
-        self.nominal = self.candidates[best].clone();
+        self.nominal = self.rollouts.candidates[best].clone();
         self.nominal_return = value;
         Ok(())
     }
@@ -165,6 +185,6 @@ impl<'m> Planner<'m> for PredictiveSampling<'m> {
     }
 
     fn rollout_steps(&self) -> u64 {
-        self.rollout_steps
+        self.rollouts.steps_taken
     }
 }

@@ -2,7 +2,7 @@
 //! offline on the bundled transcripts.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 fn lingo() -> Command {
@@ -122,27 +122,27 @@ fn generate_without_a_recording_explains_how_to_use_a_model() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `lingo ARGS` in `dir` with `input` on its standard input.
+fn chat(dir: &Path, args: &[&str], input: &[u8]) -> std::process::Output {
+    let mut child = lingo()
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
 /// A terminal session driven through stdin: the interactive drawer
 /// sequence, a blank line, an instruction nothing was recorded for (the
 /// session goes on), and `/quit`.
 #[test]
 fn chat_is_driven_through_stdin() {
     let dir = temp_dir("chat");
-    let mut child = lingo()
-        .args(["chat", "--robot", "manipulator"])
-        .current_dir(&dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"Open the drawer\nPut the apple in the drawer\n\nDance\nRelease the apple and move the hand back\nClose the drawer\n/quit\nnever read\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = chat(&dir, &["chat", "--robot", "manipulator"], b"Open the drawer\nPut the apple in the drawer\n\nDance\nRelease the apple and move the hand back\nClose the drawer\n/quit\nnever read\n");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
@@ -188,21 +188,11 @@ fn chat_is_driven_through_stdin() {
 #[test]
 fn chat_keeps_context_across_turns() {
     let dir = temp_dir("chat-quadruped");
-    let mut child = lingo()
-        .args(["chat", "--robot", "quadruped", "--transcript", "paw.json"])
-        .current_dir(&dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"Lift front right paw\nHigher\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = chat(
+        &dir,
+        &["chat", "--robot", "quadruped", "--transcript", "paw.json"],
+        b"Lift front right paw\nHigher\n",
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -343,21 +333,11 @@ fn generate_never_replaces_a_program_without_force_and_a_failed_run_keeps_the_go
 #[test]
 fn chat_simulates_each_turn_in_real_time() {
     let dir = temp_dir("chat-simulate");
-    let mut child = lingo()
-        .args(["chat", "--robot", "quadruped", "--simulate"])
-        .current_dir(&dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"Lift front right paw\nHigher\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = chat(
+        &dir,
+        &["chat", "--robot", "quadruped", "--simulate"],
+        b"Lift front right paw\nHigher\n",
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),

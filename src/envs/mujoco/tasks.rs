@@ -192,7 +192,10 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         instruction: "Spin with the front left and back right paws lifted",
         example: "quadruped_spin_lifted_paws.rhai",
         program: include_str!("../../../examples/rewards/quadruped_spin_lifted_paws.rhai"),
-        planner: "",
+        // Spinning at 3 rad/s on two diagonal feet: planned on the 2 ms
+        // step the robot is simulated with, it spins in 8 of 10 seeds; on
+        // a 3 ms step in 5, on the 4 ms default in 7 (BENCHMARKS.md).
+        planner: "planning_timestep = 0.002",
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
             let a = mean(&tail(t, "front_left_foot_height", 1.0)?);
