@@ -281,7 +281,9 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         instruction: "Lift the apple to 0.5 m",
         example: "manipulator_lift_apple.rhai",
         program: include_str!("../../../examples/rewards/manipulator_lift_apple.rhai"),
-        planner: "",
+        // Holding the apple up takes a grip the hand's default 16
+        // candidates find in 7 of 10 seeds; 24 find it in 8.
+        planner: "samples = 24",
         check: |t| {
             let s = held_above(t, &["apple_height"], 0.4)?;
             verdict(
@@ -318,7 +320,8 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         instruction: "Place the box upright",
         example: "manipulator_box_upright.rhai",
         program: include_str!("../../../examples/rewards/manipulator_box_upright.rhai"),
-        planner: "",
+        // With the hand's default 16 candidates, 7 of 10 seeds; with 24, 9.
+        planner: "samples = 24",
         check: |t| {
             let z = last(t, "box_up_z")?.abs();
             verdict(
