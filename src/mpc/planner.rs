@@ -12,9 +12,8 @@ use crate::envs::Robot;
 
 /// A receding-horizon planner: from the current state, improve the plan;
 /// then say which controls to apply in a state. Predictive sampling
-/// ([`PredictiveSampling`](super::sampling::PredictiveSampling)), the
-/// cross-entropy method ([`CrossEntropy`]) and iLQG
-/// ([`Ilqg`](super::ilqg::Ilqg)) implement it.
+/// ([`PredictiveSampling`]), the cross-entropy method ([`CrossEntropy`])
+/// and iLQG ([`Ilqg`]) implement it.
 ///
 /// `'m` is the planning model's lifetime: a [`Policy`] taken from the
 /// planner may refer to it, and outlives the planner's next iteration.
