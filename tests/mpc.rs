@@ -395,24 +395,12 @@ fn product(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
 fn ilqg_swings_a_pendulum_to_its_target_and_holds_it() {
     use lingo::mpc::ilqg::Ilqg;
     use lingo::mpc::Planner;
-    use mujoco_rs::prelude::MjData;
     let (model, reward) = pendulum();
     let settings = PlannerSettings::for_robot(Robot::Quadruped)
         .with_toml("method = \"ilqg\"\nhorizon = 0.5\nthreads = 1")
         .unwrap();
     let mut planner = Ilqg::new(&model, settings, &[0.0]).unwrap();
-    let mut data = MjData::new(&model);
-    let mut u = [0.0];
-    for _ in 0..100 {
-        planner.iterate(&data, &reward).unwrap();
-        for _ in 0..4 {
-            planner.action(&data, &mut u);
-            assert!(u[0].abs() <= 2.0, "controls stay in range");
-            data.ctrl_mut().copy_from_slice(&u);
-            data.step();
-        }
-    }
-    let angle = data.qpos()[0];
+    let angle = swing(&model, &mut planner, &reward, 100);
     assert!((angle - 1.0).abs() < 0.05, "ended at {angle} rad");
     assert!(planner.nominal_return() > -0.01);
 }
@@ -478,26 +466,22 @@ fn pendulum() -> (mujoco_rs::prelude::MjModel, lingo::mpc::Reward) {
     (model, reward)
 }
 
-#[test]
-fn the_cross_entropy_method_swings_a_pendulum_to_its_target_and_holds_it() {
-    use lingo::mpc::cross_entropy::CrossEntropy;
-    use lingo::mpc::Planner;
-    let (model, reward) = pendulum();
-    let settings = PlannerSettings::for_robot(Robot::Quadruped)
-        .with_toml(
-            "method = \"cem\"\nhorizon = 0.5\nsamples = 12\nelites = 3\nnoise = 0.2\nthreads = 1",
-        )
-        .unwrap();
-    let mut planner = CrossEntropy::new(&model, settings, &[0.0], 3).unwrap();
-    let mut data = mujoco_rs::prelude::MjData::new(&model);
-    let mut u = [0.0];
-    for _ in 0..150 {
-        planner.iterate(&data, &reward).unwrap();
-        // The detached policy says what the planner says.
-        let (policy, mut v) = (planner.policy(), [0.0]);
-        policy.action(&data, &mut v);
+/// `iterations` planning iterations on the pendulum from rest, each
+/// followed by 4 steps of the plan; the final angle. Every iteration checks
+/// that the controls stay in range and that the detached policy agrees.
+fn swing<'m>(
+    model: &'m mujoco_rs::prelude::MjModel,
+    planner: &mut dyn lingo::mpc::Planner<'m>,
+    reward: &lingo::mpc::Reward,
+    iterations: usize,
+) -> f64 {
+    let mut data = mujoco_rs::prelude::MjData::new(model);
+    let (mut u, mut v) = ([0.0], [0.0]);
+    for _ in 0..iterations {
+        planner.iterate(&data, reward).unwrap();
+        planner.policy().action(&data, &mut v);
         planner.action(&data, &mut u);
-        assert_eq!(u, v);
+        assert_eq!(u, v, "the detached policy acts as the planner");
         for _ in 0..4 {
             planner.action(&data, &mut u);
             assert!(u[0].abs() <= 2.0, "controls stay in range");
@@ -505,7 +489,20 @@ fn the_cross_entropy_method_swings_a_pendulum_to_its_target_and_holds_it() {
             data.step();
         }
     }
-    let angle = data.qpos()[0];
+    data.qpos()[0]
+}
+
+#[test]
+fn the_cross_entropy_method_swings_a_pendulum_to_its_target_and_holds_it() {
+    use lingo::mpc::cross_entropy::CrossEntropy;
+    let (model, reward) = pendulum();
+    let settings = PlannerSettings::for_robot(Robot::Quadruped)
+        .with_toml(
+            "method = \"cem\"\nhorizon = 0.5\nsamples = 12\nelites = 3\nnoise = 0.2\nthreads = 1",
+        )
+        .unwrap();
+    let mut planner = CrossEntropy::new(&model, settings, &[0.0], 3).unwrap();
+    let angle = swing(&model, &mut planner, &reward, 150);
     assert!((angle - 1.0).abs() < 0.05, "ended at {angle} rad");
 }
 
