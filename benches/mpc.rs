@@ -150,7 +150,7 @@ fn main() {
                 name,
                 label,
                 stats.real_time_factor(),
-                stats.iterations as f64 / stats.simulated.max(1e-9),
+                stats.iterations_per_simulated_second(),
                 stats.real_time_factor() / base,
             );
         }

@@ -631,7 +631,7 @@ fn turn<'m>(
     initial: &[f64],
     p: &[Plan],
     settings: &PlannerSettings,
-) -> (lingo::envs::mujoco::Trajectory, lingo::mpc::RealtimeStats) {
+) -> (lingo::envs::mujoco::Trajectory, lingo::mpc::RunStats) {
     let robot = Robot::Quadruped.simulation();
     lingo::mpc::realtime::run_realtime_from(
         robot,

@@ -27,8 +27,11 @@ pub fn run(
     llm: &LlmArgs,
 ) -> Result<ExitCode> {
     let robot = robot_arg.reward_robot();
-    let model = robot_arg.0.simulation().load()?;
-    let mut world = simulate.then(|| World::new(robot_arg.0, &model));
+    // MuJoCo's model only when it is used.
+    let model = simulate
+        .then(|| robot_arg.0.simulation().load())
+        .transpose()?;
+    let mut world = model.as_ref().map(|m| World::new(robot_arg.0, m));
     let prompts = Prompts::bundled()?;
     let (provider, settings) = provider(llm)?;
     let path = transcript_path
@@ -171,11 +174,10 @@ impl<'m> World<'m> {
     /// went.
     fn run(&mut self, plans: &[Plan]) -> Result<()> {
         // The controls in force hold the pose until the first plan is ready.
-        let held = self.data.ctrl().to_vec();
         let initial = if self.turn == 0 {
             self.robot.initial_controls(self.model)?
         } else {
-            held
+            self.data.ctrl().to_vec()
         };
         self.turn += 1;
         super::interrupt::install();

@@ -10,7 +10,7 @@ use std::ops::ControlFlow;
 
 use lingo::envs::mujoco::{tasks, MujocoRobot, Trajectory};
 use lingo::envs::Robot;
-use lingo::mpc::{run_programs, run_realtime, PlannerSettings, RunStats};
+use lingo::mpc::{run_programs, run_realtime, PlannerSettings};
 use lingo::runtime::{Plan, RewardProgram};
 
 use super::args::Format;
@@ -147,20 +147,10 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             ControlFlow::Continue(())
         }
     };
-    // The real-time run's lag behind the wall clock, when there is one.
-    let (traj, stats, lag) = if a.realtime {
-        let (traj, s) = run_realtime(robot, &plans, a.seconds, &settings, a.seed, progress)?;
-        let stats = RunStats {
-            iterations: s.iterations,
-            rollout_steps: s.rollout_steps,
-            simulated: s.simulated,
-            wall: s.wall,
-            stopped: s.stopped,
-        };
-        (traj, stats, Some(s.max_lag))
+    let (traj, stats) = if a.realtime {
+        run_realtime(robot, &plans, a.seconds, &settings, a.seed, progress)?
     } else {
-        let (traj, stats) = run_programs(robot, &plans, a.seconds, &settings, a.seed, progress)?;
-        (traj, stats, None)
+        run_programs(robot, &plans, a.seconds, &settings, a.seed, progress)?
     };
     bar.finish_and_clear();
     if stats.stopped {
@@ -256,9 +246,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
                 "wall_s": stats.wall.as_secs_f64(),
                 "real_time_factor": stats.real_time_factor(),
                 "iterations": stats.iterations,
-                "iterations_per_simulated_s": stats.iterations as f64 / stats.simulated.max(1e-9),
+                "iterations_per_simulated_s": stats.iterations_per_simulated_second(),
                 "realtime": a.realtime,
-                "max_lag_s": lag,
+                "max_lag_s": stats.max_lag,
                 "rollout_steps_per_s": stats.rollout_steps as f64 / wall,
                 "interrupted": stats.stopped,
                 "final": final_metrics.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect::<serde_json::Map<String, serde_json::Value>>(),
@@ -280,10 +270,10 @@ pub fn run(a: &Args) -> Result<ExitCode> {
                 stats.iterations as f64 / wall,
                 stats.rollout_steps as f64 / wall,
             );
-            if let Some(lag) = lag {
+            if let Some(lag) = stats.max_lag {
                 println!(
                     "real time: {:.1} planning iterations per simulated second; the simulation lagged the clock by at most {:.3} s",
-                    stats.iterations as f64 / stats.simulated.max(1e-9),
+                    stats.iterations_per_simulated_second(),
                     lag
                 );
             }

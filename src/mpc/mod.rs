@@ -38,7 +38,7 @@ pub mod video;
 mod workers;
 
 pub use planner::{planner, planning_model, Cone, Method, Planner, PlannerSettings, Policy};
-pub use realtime::{run_realtime, RealtimeStats};
+pub use realtime::run_realtime;
 pub use run::{run_programs, RunStats};
 
 pub use crate::envs::mujoco::{Data, MujocoError, Reward, Term, Trajectory};

@@ -13,38 +13,11 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use mujoco_rs::prelude::{MjData, MjModel};
-use serde::Serialize;
 
 use super::run::{rewards_of, Recorder, Schedule};
-use super::{planner, planning_model, MpcError, PlannerSettings, Policy};
+use super::{planner, planning_model, MpcError, PlannerSettings, Policy, RunStats};
 use crate::envs::mujoco::{Data, MujocoRobot, Reward, Trajectory, STATE_INTEGRATION as STATE};
 use crate::runtime::Plan;
-
-/// Figures of a real-time run.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct RealtimeStats {
-    /// Planning iterations completed while the simulation ran.
-    pub iterations: u64,
-    /// Physics steps in rollouts.
-    pub rollout_steps: u64,
-    /// Simulated seconds.
-    pub simulated: f64,
-    /// Wall-clock time spent.
-    pub wall: Duration,
-    /// How far, at worst, the simulation fell behind the wall clock (s):
-    /// near zero unless a physics step costs more than it simulates.
-    pub max_lag: f64,
-    /// `progress` stopped the run before its end.
-    pub stopped: bool,
-}
-
-impl RealtimeStats {
-    /// Planning iterations per simulated second: the figure that says how
-    /// closely the plan follows the state.
-    pub fn iterations_per_simulated_second(&self) -> f64 {
-        self.iterations as f64 / self.simulated.max(1e-9)
-    }
-}
 
 /// [`run_realtime_from`] on a fresh simulation of `robot`, reset with
 /// `seed`.
@@ -55,7 +28,7 @@ pub fn run_realtime(
     settings: &PlannerSettings,
     seed: u64,
     progress: impl FnMut(f64) -> ControlFlow<()>,
-) -> Result<(Trajectory, RealtimeStats), MpcError> {
+) -> Result<(Trajectory, RunStats), MpcError> {
     let model = robot.load()?;
     let mut data = MjData::new(&model);
     robot.reset(&model, &mut data, seed);
@@ -82,7 +55,7 @@ pub fn run_realtime_from<'m>(
     settings: &PlannerSettings,
     seed: u64,
     mut progress: impl FnMut(f64) -> ControlFlow<()>,
-) -> Result<(Trajectory, RealtimeStats), MpcError> {
+) -> Result<(Trajectory, RunStats), MpcError> {
     let planning = planning_model(model, settings);
     let mut planner = planner(&planning, settings, initial, seed)?;
     let rewards = rewards_of(robot, model, plans)?;
@@ -96,7 +69,10 @@ pub fn run_realtime_from<'m>(
     };
     shared.publish(data);
     let (latest, policy, done) = (&shared.latest, &shared.policy, &shared.done);
-    let mut stats = RealtimeStats::default();
+    let mut stats = RunStats {
+        max_lag: Some(0.0),
+        ..RunStats::default()
+    };
     let start = Instant::now();
 
     let outcome = std::thread::scope(|scope| {
@@ -196,7 +172,7 @@ fn simulate(
     sim: SimLoop,
     shared: &Shared,
     recorder: &mut Recorder,
-    stats: &mut RealtimeStats,
+    stats: &mut RunStats,
     progress: &mut impl FnMut(f64) -> ControlFlow<()>,
 ) -> Result<(), MpcError> {
     let SimLoop {
@@ -223,7 +199,7 @@ fn simulate(
             std::thread::sleep(Duration::from_secs_f64(ahead.min(dt)));
             continue;
         }
-        stats.max_lag = stats.max_lag.max(-ahead);
+        stats.max_lag = Some(stats.max_lag.unwrap_or(0.0).max(-ahead));
         if let Some(p) = &*shared.policy.lock().unwrap_or_else(|e| e.into_inner()) {
             p.action(data, &mut u);
         }

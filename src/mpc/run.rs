@@ -25,12 +25,23 @@ pub struct RunStats {
     /// `progress` stopped the run before its end (the trajectory holds
     /// what was simulated until then).
     pub stopped: bool,
+    /// Real-time runs only: how far, at worst, the simulation fell behind
+    /// the wall clock (s) — near zero unless a physics step costs more than
+    /// it simulates.
+    pub max_lag: Option<f64>,
 }
 
 impl RunStats {
     /// Simulated time over wall-clock time.
     pub fn real_time_factor(&self) -> f64 {
         self.simulated / self.wall.as_secs_f64().max(1e-9)
+    }
+
+    /// Planning iterations per simulated second: how closely the plan
+    /// follows the state (by construction one per control interval
+    /// offline; in real time, as many as the machine manages).
+    pub fn iterations_per_simulated_second(&self) -> f64 {
+        self.iterations as f64 / self.simulated.max(1e-9)
     }
 }
 
