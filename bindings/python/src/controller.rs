@@ -450,8 +450,12 @@ impl Controller {
 /// own envs, or lingo's) and returns the env's normalised float32 action,
 /// as `lingo run` drives lingo's envs.
 ///
+/// >>> import gymnasium as gym
+/// >>> env = gym.make("lingo/PandaReach-v3")  # or panda_gym's "PandaReach-v3"
+/// >>> obs, _ = env.reset(seed=0)
 /// >>> policy = lingo.PandaPolicy(open("examples/controllers/reach.rhai").read(), "PandaReach")
-/// >>> action = policy(obs)  # obs from env.reset() / env.step()
+/// >>> policy(obs).dtype, policy(obs).shape
+/// (dtype('float32'), (3,))
 #[pyclass(module = "lingo")]
 pub struct PandaPolicy {
     controller: Py<Controller>,

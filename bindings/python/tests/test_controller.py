@@ -230,3 +230,20 @@ def test_help_is_useful():
     assert "act_batch" in lingo.Controller.__doc__
     assert lingo.Controller.act_batch.__doc__
     assert lingo.check.__doc__ and lingo.RewardProgram.plans.__doc__
+
+
+def test_the_docstring_examples_run(monkeypatch):
+    import doctest
+
+    monkeypatch.chdir(REPO)
+    attempted = 0
+    for obj in [lingo, lingo.envs, lingo.Controller, lingo.PandaPolicy, lingo.RewardProgram, lingo.Schema,
+                lingo.check, lingo.fix]:
+        runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+        for test in doctest.DocTestFinder(recurse=False).find(obj, globs={"lingo": lingo}):
+            runner.run(test)
+        result = runner.summarize(verbose=False)
+        assert result.failed == 0, f"{obj!r}: {result}"
+        assert result.attempted > 0, f"{obj!r} has no example"
+        attempted += result.attempted
+    assert attempted >= 15
