@@ -6,7 +6,7 @@
 //! immutable compiled object shared across threads with per-thread call
 //! state (as `mjModel`/`mjData`), errors as values with the message in a
 //! caller's buffer, and a `_free` for every handle. Every entry point
-//! catches panics ([`guard`]) and checks its pointers, so a bug or a misuse
+//! catches panics (`guard.rs`) and checks its pointers, so a bug or a misuse
 //! comes back as a [`lingo_status`], never as a crash in the host.
 //!
 //! The header is `bindings/c/include/lingo.h`, generated from this crate by
