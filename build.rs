@@ -13,6 +13,7 @@ use std::process::Command;
 const VERSION: &str = "3.17.0";
 
 fn main() {
+    commit();
     // Only the MuJoCo robots link MuJoCo: the language alone needs nothing.
     if std::env::var_os("CARGO_FEATURE_MUJOCO").is_none() {
         return;
@@ -34,6 +35,36 @@ fn main() {
         }
     };
     println!("cargo::rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
+}
+
+/// The commit lingo is built from, as `LINGO_COMMIT` (what result rows are
+/// named by); `unknown` outside a git checkout. Only files that exist are
+/// watched: a missing one would rerun this script on every build.
+fn commit() {
+    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
+    let git = root.join(".git");
+    let head = git.join("HEAD");
+    let mut watched = vec![head.clone(), git.join("packed-refs")];
+    if let Some(r) = std::fs::read_to_string(&head)
+        .ok()
+        .and_then(|t| t.strip_prefix("ref: ").map(|r| r.trim().to_string()))
+    {
+        watched.push(git.join(r));
+    }
+    for path in watched.iter().filter(|p| p.is_file()) {
+        println!("cargo::rerun-if-changed={}", path.display());
+    }
+    println!("cargo::rerun-if-changed=build.rs");
+    let commit = Command::new("git")
+        .args(["rev-parse", "--short=7", "HEAD"])
+        .current_dir(&root)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|c| !c.is_empty())
+        .unwrap_or_else(|| "unknown".into());
+    println!("cargo::rustc-env=LINGO_COMMIT={commit}");
 }
 
 fn fetch(root: &std::path::Path) {

@@ -245,6 +245,19 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Human)]
         format: Format,
     },
+    /// Language to Rewards' evaluation protocol: every (task, program,
+    /// seed) run under MPC and judged by the task's check, one JSON line
+    /// each in `--out`. A rerun skips the units already there, so a killed
+    /// sweep resumes; `--shard I/N` runs a deterministic slice (run N
+    /// processes, one per core or per cluster job); `lingo sweep report`
+    /// sums the lines up.
+    ///
+    /// Programs come from `--programs DIR`, one subdirectory per task
+    /// (`DIR/face-sunrise/*.rhai`, raw LLM answers allowed), or else each
+    /// task's bundled program. A program that does not check gets its
+    /// machine fixes (up to 3 rounds); one that still does not check fails
+    /// its units without running.
+    Sweep(SweepArgs),
     /// Explain a diagnostic code, with a wrong and a right example (as
     /// `rustc --explain` does).
     Explain {
@@ -300,6 +313,87 @@ pub enum Command {
         #[command(flatten)]
         llm: LlmArgs,
     },
+}
+
+/// `lingo sweep`'s arguments.
+#[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    /// Report on a sweep's results instead of running one.
+    #[command(subcommand)]
+    pub report: Option<SweepCommand>,
+    /// Tasks, comma-separated (default: every task with programs;
+    /// `lingo mpc --list-tasks` names them).
+    #[arg(long, value_delimiter = ',')]
+    pub tasks: Vec<String>,
+    /// Directory of programs: one subdirectory per task, named as the task.
+    #[arg(long, value_name = "DIR")]
+    pub programs: Option<PathBuf>,
+    /// Seeded runs per program (seeds 0 to N-1).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub seeds: u64,
+    /// Simulated seconds per run (default: each program's plans' total).
+    #[arg(long, value_parser = parse_seconds)]
+    pub seconds: Option<f64>,
+    /// The results file (JSON lines; appended to).
+    #[arg(long, default_value = "runs/sweep.jsonl")]
+    pub out: PathBuf,
+    /// Run only shard I of N (1-based): units k with k mod N = I-1.
+    #[arg(long, value_name = "I/N", value_parser = lingo::mpc::sweep::Shard::parse)]
+    pub shard: Option<lingo::mpc::sweep::Shard>,
+    /// Write a job script for a cluster to stdout instead of running: a
+    /// Slurm array of `--jobs` shards, each writing its own results file
+    /// beside `--out`.
+    #[arg(long, value_enum, value_name = "SCHEDULER")]
+    pub emit: Option<Scheduler>,
+    /// Print this shard's units as JSON lines (`unit`, `units`, `task`,
+    /// `program`, `program_hash`, `seed`, `done`) instead of running them:
+    /// what a driver on another engine (Ray's, in
+    /// `bindings/python/lingo/sweep_ray.py`) schedules from. Unit `k`
+    /// alone is `--shard k/units`.
+    #[arg(long, conflicts_with = "emit")]
+    pub list_units: bool,
+    /// Shards of the emitted job script.
+    #[arg(long, default_value_t = 8, requires = "emit", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub jobs: u32,
+}
+
+/// Cluster schedulers `lingo sweep --emit` writes job scripts for.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scheduler {
+    /// A Slurm array job (`sbatch`); `SLURM_ARRAY_TASK_ID` picks the shard.
+    Slurm,
+}
+
+/// `lingo sweep`'s subcommands.
+#[derive(Subcommand, Debug)]
+pub enum SweepCommand {
+    /// Per-task success (over runs, per program and overall), the pass-rate
+    /// curve and the share of programs that would not have run without
+    /// lingo's checker and fixes.
+    Report {
+        /// Results files (several: the shards of one sweep).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Draw the pass-rate curve (tasks solved against programs kept)
+        /// into this PNG file.
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
+        /// A task is solved when a kept program succeeds in at least this
+        /// share of its runs.
+        #[arg(long, default_value_t = 0.5, value_parser = parse_fraction)]
+        solved_at: f64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
+    },
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        _ => Err(format!("`{s}`: give a fraction from 0 to 1")),
+    }
 }
 
 /// What `lingo generate` makes.

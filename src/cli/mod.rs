@@ -14,6 +14,7 @@ pub mod output;
 mod plot;
 mod run;
 mod schema;
+mod sweep;
 mod train;
 
 use std::path::Path;
@@ -198,6 +199,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 realtime,
             })
         }
+        Command::Sweep(a) => sweep::run(&a),
         Command::Explain { code, list } => explain::print(code.as_deref(), list),
         Command::Grammar {
             schema,

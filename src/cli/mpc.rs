@@ -32,7 +32,7 @@ pub struct Args<'a> {
 }
 
 /// The task named on the command line, with a "did you mean" for a typo.
-fn find_task(name: &str) -> Result<&'static tasks::Task> {
+pub(crate) fn find_task(name: &str) -> Result<&'static tasks::Task> {
     if let Some(t) = tasks::task(name) {
         return Ok(t);
     }

@@ -34,6 +34,7 @@ pub mod realtime;
 pub mod run;
 pub mod sampling;
 pub mod spline;
+pub mod sweep;
 pub mod video;
 mod workers;
 

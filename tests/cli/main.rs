@@ -5,4 +5,5 @@ mod consistency;
 mod generate;
 mod readme;
 mod support;
+mod sweep;
 mod train;

@@ -1,0 +1,232 @@
+//! `lingo sweep`: units run, recorded, resumed after a kill, split into
+//! shards and Slurm array tasks that add up to the whole, and reported.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::support::{lingo, repo, text};
+
+/// A programs directory as a sweep takes it: the bundled face-sunrise
+/// program, the same task written with Python habits (machine-fixable),
+/// a hopeless answer, and the bundled touch-apple program.
+fn programs(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lingo-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for task in ["face-sunrise", "touch-apple"] {
+        std::fs::create_dir_all(dir.join("programs").join(task)).unwrap();
+    }
+    let copy =
+        |from: &str, to: &str| std::fs::copy(repo(from), dir.join("programs").join(to)).unwrap();
+    copy(
+        "examples/rewards/quadruped_face_sunrise.rhai",
+        "face-sunrise/a_bundled.rhai",
+    );
+    copy(
+        "examples/rewards/manipulator_touch_apple.rhai",
+        "touch-apple/a_bundled.rhai",
+    );
+    std::fs::write(
+        dir.join("programs/face-sunrise/b_python.md"),
+        "Sure:\n```python\nreset_reward()\nset_torso_targets(0.3, 0.0, 0.0, None, [0.0, 0.0], 0.0, None)\nexecute_plan(4)\n```\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("programs/face-sunrise/c_hopeless.md"),
+        "I cannot help with that.\n",
+    )
+    .unwrap();
+    dir
+}
+
+fn sweep(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let programs = dir.join("programs").display().to_string();
+    let mut args = vec![
+        "sweep",
+        "--programs",
+        &programs,
+        "--seeds",
+        "2",
+        "--seconds",
+        "0.2",
+    ];
+    args.extend_from_slice(extra);
+    lingo(&args)
+}
+
+/// The records of a results file by unit key, without the wall time (the
+/// one field that differs from run to run).
+fn rows(paths: &[PathBuf]) -> BTreeMap<(String, String, u64), serde_json::Value> {
+    let mut rows = BTreeMap::new();
+    for path in paths {
+        for line in std::fs::read_to_string(path).unwrap().lines() {
+            let Ok(mut v) = serde_json::from_str::<serde_json::Value>(line) else {
+                continue;
+            };
+            v.as_object_mut().unwrap().remove("wall_s");
+            let key = (
+                v["task"].as_str().unwrap().to_string(),
+                v["program_hash"].as_str().unwrap().to_string(),
+                v["seed"].as_u64().unwrap(),
+            );
+            assert!(rows.insert(key, v).is_none(), "a unit recorded twice");
+        }
+    }
+    rows
+}
+
+#[test]
+fn a_sweep_records_every_unit_resumes_after_a_kill_and_reports() {
+    let dir = programs("resume");
+    let out = dir.join("runs.jsonl");
+    let out_s = out.display().to_string();
+    let first = sweep(&dir, &["--out", &out_s]);
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    assert!(
+        text(&first.stdout).starts_with("ran 8 unit(s)"),
+        "{}",
+        text(&first.stdout)
+    );
+    let all = rows(std::slice::from_ref(&out));
+    assert_eq!(all.len(), 8);
+    let checked: Vec<&str> = all
+        .values()
+        .map(|r| r["checked"]["status"].as_str().unwrap())
+        .collect();
+    assert_eq!(checked.iter().filter(|c| **c == "repaired").count(), 2);
+    assert_eq!(checked.iter().filter(|c| **c == "never").count(), 2);
+    for r in all.values() {
+        assert_eq!(r["commit"].as_str().unwrap().len(), 7, "{r}");
+    }
+
+    // Nothing to do again.
+    let again = sweep(&dir, &["--out", &out_s]);
+    assert!(
+        text(&again.stdout).starts_with("ran 0 unit(s)"),
+        "{}",
+        text(&again.stdout)
+    );
+
+    // A kill mid-write: the last record gone, half a line in its place.
+    let kept: Vec<String> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .take(7)
+        .map(String::from)
+        .collect();
+    std::fs::write(&out, format!("{}\n{{\"task\":\"touch-ap", kept.join("\n"))).unwrap();
+    let resumed = sweep(&dir, &["--out", &out_s]);
+    assert!(
+        text(&resumed.stdout).starts_with("ran 1 unit(s)"),
+        "{}",
+        text(&resumed.stdout)
+    );
+    assert!(
+        text(&resumed.stderr).contains("skipped 1 line"),
+        "{}",
+        text(&resumed.stderr)
+    );
+    assert_eq!(
+        rows(std::slice::from_ref(&out)),
+        all,
+        "the resumed sweep records the same rows"
+    );
+
+    let png = dir.join("pass.png").display().to_string();
+    let report = lingo(&["sweep", "report", &out_s, "--plot", &png]);
+    let report_text = text(&report.stdout);
+    assert!(report.status.success(), "{}", text(&report.stderr));
+    assert!(report_text.contains("face-sunrise"), "{report_text}");
+    // One round of machine fixes made the Python-style answer run.
+    assert!(
+        report_text.contains("b_python.md 0.00 (fixed in 1)")
+            || report_text.contains("b_python.md 0.50 (fixed in 1)")
+            || report_text.contains("b_python.md 1.00 (fixed in 1)"),
+        "{report_text}"
+    );
+    assert!(
+        report_text.contains("2 of 4 (50%): 1 ran after machine fixes, 1 never checked"),
+        "{report_text}"
+    );
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    let json = lingo(&["sweep", "report", &out_s, "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(v["tasks"].as_array().unwrap().len(), 2);
+    assert_eq!(v["pass_rate"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn shards_and_slurm_array_tasks_add_up_to_the_whole_sweep() {
+    let dir = programs("shards");
+    let whole = dir.join("whole.jsonl");
+    assert!(sweep(&dir, &["--out", &whole.display().to_string()])
+        .status
+        .success());
+    let parts: Vec<PathBuf> = (1..=3)
+        .map(|i| dir.join(format!("part{i}.jsonl")))
+        .collect();
+    for (i, part) in parts.iter().enumerate() {
+        let shard = format!("{}/3", i + 1);
+        let run = sweep(
+            &dir,
+            &["--shard", &shard, "--out", &part.display().to_string()],
+        );
+        assert!(run.status.success(), "{}", text(&run.stderr));
+    }
+    let expected = rows(&[whole]);
+    assert_eq!(rows(&parts), expected);
+
+    // The Slurm array job, its tasks run here one after the other.
+    let out = dir.join("slurm/runs.jsonl").display().to_string();
+    let emitted = sweep(&dir, &["--emit", "slurm", "--jobs", "2", "--out", &out]);
+    assert!(emitted.status.success(), "{}", text(&emitted.stderr));
+    let script = dir.join("sweep.sbatch");
+    std::fs::write(&script, &emitted.stdout).unwrap();
+    let script_text = text(&emitted.stdout);
+    assert!(script_text.contains("#SBATCH --array=1-2"), "{script_text}");
+    std::fs::create_dir_all(dir.join("slurm")).unwrap();
+    for id in ["1", "2"] {
+        let run = Command::new("bash")
+            .arg(&script)
+            .env("SLURM_ARRAY_TASK_ID", id)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", text(&run.stderr));
+    }
+    let shards: Vec<PathBuf> = (1..=2)
+        .map(|i| dir.join(format!("slurm/runs.shard-{i}-of-2.jsonl")))
+        .collect();
+    assert_eq!(rows(&shards), expected);
+    let a = shards[0].display().to_string();
+    let b = shards[1].display().to_string();
+    let report = lingo(&["sweep", "report", &a, &b]);
+    assert!(
+        text(&report.stdout).contains("touch-apple"),
+        "{}",
+        text(&report.stdout)
+    );
+}
+
+#[test]
+fn sweep_refuses_what_it_cannot_run() {
+    let missing = lingo(&[
+        "sweep",
+        "--tasks",
+        "face-sunrise",
+        "--programs",
+        "/nonexistent",
+        "--seeds",
+        "1",
+    ]);
+    assert_eq!(missing.status.code(), Some(2), "{}", text(&missing.stderr));
+    let typo = lingo(&["sweep", "--tasks", "face-sunrse", "--seeds", "1"]);
+    assert!(
+        text(&typo.stderr).contains("did you mean `face-sunrise`"),
+        "{}",
+        text(&typo.stderr)
+    );
+    let shard = lingo(&["sweep", "--shard", "3/2"]);
+    assert_eq!(shard.status.code(), Some(2));
+    let none = lingo(&["sweep", "report", "/nonexistent.jsonl"]);
+    assert_eq!(none.status.code(), Some(2), "{}", text(&none.stderr));
+}
