@@ -30,7 +30,7 @@ def rows(paths):
         for line in pathlib.Path(p).read_text().splitlines():
             r = json.loads(line)
             r.pop("wall_s")
-            out[(r["task"], r["program_hash"], r["seed"])] = r
+            out[(r["task"], r["program"], r["program_hash"], r["seed"])] = r
     return out
 
 

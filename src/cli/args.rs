@@ -326,9 +326,22 @@ pub struct SweepArgs {
     /// `lingo mpc --list-tasks` names them).
     #[arg(long, value_delimiter = ',')]
     pub tasks: Vec<String>,
-    /// Directory of programs: one subdirectory per task, named as the task.
+    /// Directory of programs: one subdirectory per task, named as the task,
+    /// holding program files or raw answers (`.rhai`, `.md`, `.txt`).
     #[arg(long, value_name = "DIR")]
     pub programs: Option<PathBuf>,
+    /// Ask a model for K independent programs per task first (L2R's Motion
+    /// Descriptor and Reward Coder with the repair loop; sampling seeds
+    /// `--seed` + 1 ..= K), into `--programs DIR` (default: beside `--out`),
+    /// each with its transcript. Samples already there are kept, so a rerun
+    /// asks only for the missing ones.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub samples: Option<u32>,
+    /// With --samples: skip the Motion Descriptor (L2R's coder-only arm).
+    #[arg(long, requires = "samples")]
+    pub coder_only: bool,
+    #[command(flatten)]
+    pub llm: LlmArgs,
     /// Seeded runs per program (seeds 0 to N-1).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub seeds: u64,

@@ -35,6 +35,11 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     {
         return report(files, plot.as_deref(), *solved_at, *format);
     }
+    // Programs are asked for first, whatever follows: a job script or a
+    // Ray driver then schedules only runs, from files every worker reads.
+    if let Some(k) = a.samples {
+        generate_samples(a, k)?;
+    }
     let programs = programs(a)?;
     if programs.is_empty() {
         bail!("no programs to sweep: --programs DIR has no subdirectory named after a task");
@@ -161,20 +166,109 @@ fn settings_for(task: &'static Task) -> Result<PlannerSettings> {
     })
 }
 
+/// The tasks named (all by default), in the order given.
+fn chosen_tasks(a: &SweepArgs) -> Result<Vec<&'static Task>> {
+    if a.tasks.is_empty() {
+        return Ok(tasks::all().collect());
+    }
+    a.tasks.iter().map(|t| super::mpc::find_task(t)).collect()
+}
+
+/// Where programs are read from: `--programs`, or with `--samples` and no
+/// `--programs` a directory beside `--out`.
+fn programs_dir(a: &SweepArgs) -> Option<PathBuf> {
+    match (&a.programs, a.samples) {
+        (Some(dir), _) => Some(dir.clone()),
+        (None, Some(_)) => Some(a.out.with_extension("programs")),
+        (None, None) => None,
+    }
+}
+
+/// What a generated sample's sidecar (`sample-NN.json`) records.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Sample {
+    checked: Checked,
+    transcript: String,
+}
+
+/// Ask the model for `k` programs per task that the programs directory
+/// does not hold yet. A sample is complete when its sidecar is written
+/// (last, atomically); a killed run leaves at most one sample to ask again.
+fn generate_samples(a: &SweepArgs, k: u32) -> Result<()> {
+    use lingo::llm::{generate_reward, write_atomically, Prompts, RewardRequest, Run, Transcript};
+    let dir = programs_dir(a).expect("--samples gives a directory");
+    let prompts = Prompts::bundled()?;
+    let mut connection = None;
+    for task in chosen_tasks(a)? {
+        let task_dir = dir.join(task.name);
+        std::fs::create_dir_all(&task_dir)
+            .with_context(|| format!("creating {}", task_dir.display()))?;
+        for i in 1..=k {
+            let stem = task_dir.join(format!("sample-{i:02}"));
+            let sidecar = stem.with_extension("json");
+            if sidecar.is_file() {
+                continue;
+            }
+            if connection.is_none() {
+                connection = Some(super::generate::provider(&a.llm)?);
+            }
+            let (provider, base) = connection.as_ref().expect("just made");
+            let mut settings = base.clone();
+            // One sampling seed per sample: independent answers, and the
+            // same ones again from a server that honours seeds.
+            settings.params.seed = Some(a.llm.seed.unwrap_or(0) + u64::from(i));
+            let req = RewardRequest {
+                robot: super::args::RobotArg(task.robot).reward_robot(),
+                instruction: task.instruction.to_string(),
+                coder_only: a.coder_only,
+                baseline: false,
+            };
+            let mut transcript = Transcript::new("reward", req.to_json(), provider.describe());
+            let result = generate_reward(
+                &mut Run {
+                    provider: provider.as_ref(),
+                    settings: &settings,
+                    prompts: &prompts,
+                    transcript: &mut transcript,
+                },
+                &req,
+            );
+            let tpath = stem.with_extension("transcript.json");
+            transcript.save(&tpath)?;
+            let r = result?;
+            write_atomically(&stem.with_extension("md"), r.program.as_bytes())?;
+            let checked = match (r.ok, r.rounds) {
+                (false, _) => Checked::Never,
+                (true, 0) => Checked::First,
+                (true, n) => Checked::Repaired(n),
+            };
+            let sample = Sample {
+                checked,
+                transcript: super::short_name(&tpath.display().to_string()),
+            };
+            write_atomically(&sidecar, serde_json::to_string_pretty(&sample)?.as_bytes())?;
+            super::output::note!(
+                "{} sample {i}/{k}: {}",
+                task.name,
+                match checked {
+                    Checked::First => "checked as written".to_string(),
+                    Checked::Repaired(n) => format!("checked after {n} repair round(s)"),
+                    Checked::Never => format!("still rejected after {} repair round(s)", r.rounds),
+                }
+            );
+        }
+    }
+    Ok(())
+}
+
 /// The sweep's programs, task by task in the task table's order (or the
 /// order given), files in name order.
 fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
-    let chosen: Vec<&'static Task> = if a.tasks.is_empty() {
-        tasks::all().collect()
-    } else {
-        a.tasks
-            .iter()
-            .map(|t| super::mpc::find_task(t))
-            .collect::<Result<_>>()?
-    };
+    let chosen = chosen_tasks(a)?;
+    let dir = programs_dir(a);
     let mut programs = Vec::new();
     for task in chosen {
-        let sources: Vec<(String, String)> = match &a.programs {
+        let sources: Vec<(String, String)> = match &dir {
             None => vec![(
                 format!("examples/rewards/{}", task.example),
                 task.program.to_string(),
@@ -198,34 +292,47 @@ fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
             }
         };
         for (source, text) in sources {
-            programs.push(prepare(task, source, &text));
+            // A generated sample says how the repair loop went.
+            let sidecar = Path::new(&source).with_extension("json");
+            let known = std::fs::read_to_string(&sidecar)
+                .ok()
+                .and_then(|t| serde_json::from_str::<Sample>(&t).ok())
+                .map(|s| s.checked);
+            programs.push(prepare(task, source, &text, known));
         }
     }
     Ok(programs)
 }
 
+/// The program files of a task's directory: `.rhai`, `.md`, `.txt` or no
+/// extension (transcripts and sidecars are `.json`), hidden ones left out.
 fn files_in(dir: &Path) -> Result<Vec<PathBuf>> {
+    let is_program = |p: &Path| {
+        !p.file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+            && p.extension()
+                .is_none_or(|e| ["rhai", "md", "txt"].contains(&&*e.to_string_lossy()))
+    };
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file())
-        .filter(|p| {
-            !p.file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with('.'))
-        })
+        .filter(|p| p.is_file() && is_program(p))
         .collect();
     files.sort();
     Ok(files)
 }
 
 /// Check a program as the protocol does: as written, else after up to
-/// [`FIX_ROUNDS`] rounds of machine fixes, else never.
-fn prepare(task: &'static Task, source: String, text: &str) -> Program {
+/// [`FIX_ROUNDS`] rounds of machine fixes, else never. A generated sample
+/// brings its own verdict (`known`): the repair loop already ran, and
+/// one it gave up on stays given up.
+fn prepare(task: &'static Task, source: String, text: &str, known: Option<Checked>) -> Program {
     let schema = task.robot.simulation().schema();
     let hash = lingo::llm::chat::sha256_hex(text.as_bytes())[..16].to_string();
     let first = lingo::runtime::check_answer(text, &schema);
     let (checked, program) = match first.result.program {
-        Some(p) => (Checked::First, Some(p)),
+        _ if known == Some(Checked::Never) => (Checked::Never, None),
+        Some(p) => (known.unwrap_or(Checked::First), Some(p)),
         None if first.program.is_empty() => (Checked::Never, None),
         None => {
             let mut text = first.program.clone();
@@ -276,7 +383,7 @@ fn slurm_script(a: &SweepArgs) -> Result<String> {
     if !a.tasks.is_empty() {
         args.push(format!("--tasks {}", quote(&a.tasks.join(","))));
     }
-    if let Some(dir) = &a.programs {
+    if let Some(dir) = programs_dir(a) {
         args.push(format!("--programs {}", quote(&dir.display().to_string())));
     }
     args.push(format!("--seeds {}", a.seeds));
@@ -433,7 +540,7 @@ fn report(
                 curve_text.join(", ")
             );
             println!(
-                "programs that would not have run without lingo's checker: {} of {} ({:.0}%): {} ran after machine fixes, {} never checked",
+                "programs that would not have run without lingo's checker: {} of {} ({:.0}%): {} ran after repair (machine fixes or the model's), {} never checked",
                 repaired + never,
                 programs.len(),
                 100.0 * (repaired + never) as f64 / programs.len().max(1) as f64,

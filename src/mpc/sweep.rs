@@ -55,14 +55,17 @@ pub struct Unit<'a> {
     pub seed: u64,
 }
 
-/// What identifies a unit across runs: task, program hash and seed.
-pub type Key = (String, String, u64);
+/// What identifies a unit across runs: task, program (where it came
+/// from, and its hash: two samples may be the same text, and an edited
+/// file is another program) and seed.
+pub type Key = (String, String, String, u64);
 
 impl Unit<'_> {
     /// The unit's key.
     pub fn key(&self) -> Key {
         (
             self.program.task.name.to_string(),
+            self.program.source.clone(),
             self.program.hash.clone(),
             self.seed,
         )
@@ -105,7 +108,12 @@ pub struct Record {
 impl Record {
     /// The record's key (see [`Unit::key`]).
     pub fn key(&self) -> Key {
-        (self.task.clone(), self.program_hash.clone(), self.seed)
+        (
+            self.task.clone(),
+            self.program.clone(),
+            self.program_hash.clone(),
+            self.seed,
+        )
     }
 }
 
@@ -312,7 +320,8 @@ fn ends_mid_line(file: &mut std::fs::File) -> std::io::Result<bool> {
 pub struct ProgramSummary {
     /// Where it came from.
     pub source: String,
-    /// Its hash: two versions of one file are two programs.
+    /// Its hash: two versions of one file are two programs (and so are
+    /// two files of the same text).
     pub hash: String,
     /// Units run.
     pub runs: usize,
@@ -373,7 +382,11 @@ pub fn summarise(records: &[Record]) -> Vec<TaskSummary> {
                 tasks.last_mut().expect("just pushed")
             }
         };
-        match t.programs.iter_mut().find(|p| p.hash == r.program_hash) {
+        match t
+            .programs
+            .iter_mut()
+            .find(|p| p.hash == r.program_hash && p.source == r.program)
+        {
             Some(p) => {
                 p.runs += 1;
                 p.successes += usize::from(r.success);

@@ -1,5 +1,7 @@
 //! The `lingo` command as a user runs it.
 
+#[path = "../support/chat_server.rs"]
+mod chat_server;
 mod commands;
 mod consistency;
 mod generate;

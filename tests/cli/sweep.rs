@@ -56,7 +56,7 @@ fn sweep(dir: &Path, extra: &[&str]) -> std::process::Output {
 
 /// The records of a results file by unit key, without the wall time (the
 /// one field that differs from run to run).
-fn rows(paths: &[PathBuf]) -> BTreeMap<(String, String, u64), serde_json::Value> {
+fn rows(paths: &[PathBuf]) -> BTreeMap<(String, String, String, u64), serde_json::Value> {
     let mut rows = BTreeMap::new();
     for path in paths {
         for line in std::fs::read_to_string(path).unwrap().lines() {
@@ -66,6 +66,7 @@ fn rows(paths: &[PathBuf]) -> BTreeMap<(String, String, u64), serde_json::Value>
             v.as_object_mut().unwrap().remove("wall_s");
             let key = (
                 v["task"].as_str().unwrap().to_string(),
+                v["program"].as_str().unwrap().to_string(),
                 v["program_hash"].as_str().unwrap().to_string(),
                 v["seed"].as_u64().unwrap(),
             );
@@ -145,7 +146,9 @@ fn a_sweep_records_every_unit_resumes_after_a_kill_and_reports() {
         "{report_text}"
     );
     assert!(
-        report_text.contains("2 of 4 (50%): 1 ran after machine fixes, 1 never checked"),
+        report_text.contains(
+            "2 of 4 (50%): 1 ran after repair (machine fixes or the model's), 1 never checked"
+        ),
         "{report_text}"
     );
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
@@ -229,4 +232,126 @@ fn sweep_refuses_what_it_cannot_run() {
     assert_eq!(shard.status.code(), Some(2));
     let none = lingo(&["sweep", "report", "/nonexistent.jsonl"]);
     assert_eq!(none.status.code(), Some(2), "{}", text(&none.stderr));
+}
+
+/// The model behind a loopback Chat Completions server: the Motion
+/// Descriptor echoes the instruction; the Reward Coder's answer depends on
+/// the sampling seed — sample 1 writes a valid program, sample 2 one the
+/// checker rejects and its repair fixes, sample 3 no program at all, even
+/// when shown the diagnostics.
+fn model(request: &crate::chat_server::Received, _: usize) -> crate::chat_server::Reply {
+    use crate::chat_server::{completion, ok};
+    let messages = request.body["messages"].as_array().unwrap();
+    let content = |m: &serde_json::Value| m["content"].as_str().unwrap_or("").to_string();
+    let system = content(&messages[0]);
+    let last_user = messages
+        .iter()
+        .rev()
+        .find(|m| m["role"] == "user")
+        .map(content)
+        .unwrap_or_default();
+    if system.starts_with("You describe how") {
+        return ok(completion(&format!(
+            "The robot should do this: {last_user}"
+        )));
+    }
+    let everything: String = messages.iter().map(content).collect();
+    let (valid, broken) = if everything.contains("sunrise") {
+        (
+            std::fs::read_to_string(repo("examples/rewards/quadruped_face_sunrise.rhai")).unwrap(),
+            "reset_reward();\nset_torso_targets(0.3);\nexecute_plan(4);\n",
+        )
+    } else {
+        (
+            std::fs::read_to_string(repo("examples/rewards/manipulator_touch_apple.rhai")).unwrap(),
+            "set_l2_distance_reward(\"palm\");\nexecute_plan(2);\n",
+        )
+    };
+    let repairing = last_user.starts_with("lingo rejected the program");
+    let answer = match (request.body["seed"].as_u64().unwrap_or(0) % 3, repairing) {
+        (1, _) | (2, true) => format!("```rhai\n{valid}```\n"),
+        (2, false) => format!("```rhai\n{broken}```\n"),
+        _ => "I am sorry, I cannot write reward code for that.".to_string(),
+    };
+    ok(completion(&answer))
+}
+
+#[test]
+fn a_sweep_asks_a_model_for_programs_repairs_them_runs_and_reports() {
+    let server = crate::chat_server::serve_with(model);
+    let dir = std::env::temp_dir().join(format!("lingo-sweep-{}-samples", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("runs.jsonl");
+    let run = || {
+        Command::new(env!("CARGO_BIN_EXE_lingo"))
+            .args([
+                "sweep",
+                "--tasks",
+                "face-sunrise,touch-apple",
+                "--samples",
+                "3",
+                "--seeds",
+                "2",
+            ])
+            .args(["--seconds", "0.2", "--repair-rounds", "1", "--out"])
+            .arg(&out)
+            .env("OPENAI_BASE_URL", &server.url)
+            .env("OPENAI_MODEL", "loopback")
+            .env_remove("OPENAI_API_KEY")
+            .output()
+            .unwrap()
+    };
+    let first = run();
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    assert!(
+        text(&first.stdout).starts_with("ran 12 unit(s)"),
+        "{}",
+        text(&first.stdout)
+    );
+    let samples = dir.join("runs.programs");
+    for task in ["face-sunrise", "touch-apple"] {
+        for i in 1..=3 {
+            let stem = samples.join(task).join(format!("sample-0{i}"));
+            assert!(
+                stem.with_extension("md").is_file()
+                    && stem.with_extension("transcript.json").is_file()
+            );
+        }
+    }
+    let all = rows(std::slice::from_ref(&out));
+    let status = |task: &str, seed: u64| -> Vec<String> {
+        let mut s: Vec<String> = all
+            .values()
+            .filter(|r| r["task"] == task && r["seed"] == seed)
+            .map(|r| format!("{} {}", r["checked"]["status"], r["checked"]["rounds"]))
+            .collect();
+        s.sort();
+        s
+    };
+    for task in ["face-sunrise", "touch-apple"] {
+        assert_eq!(
+            status(task, 0),
+            [r#""first" null"#, r#""never" null"#, r#""repaired" 1"#],
+            "{task}"
+        );
+    }
+    // 2 tasks x (1 description + 3 first answers + 2 repairs) for the
+    // descriptor-and-coder pipeline; a rerun asks for nothing more.
+    let asked = server.received.lock().unwrap().len();
+    assert_eq!(asked, 2 * (3 + 3 + 2), "requests to the model");
+    let again = run();
+    assert!(
+        text(&again.stdout).starts_with("ran 0 unit(s)"),
+        "{}",
+        text(&again.stdout)
+    );
+    assert_eq!(server.received.lock().unwrap().len(), asked);
+
+    let report = lingo(&["sweep", "report", &out.display().to_string()]);
+    let report_text = text(&report.stdout);
+    assert!(
+        report_text.contains("programs that would not have run without lingo's checker: 4 of 6 (67%): 2 ran after repair (machine fixes or the model's), 2 never checked"),
+        "{report_text}"
+    );
 }

@@ -2,9 +2,8 @@
 //! started by each test: a few dozen lines that speak the wire format and
 //! answer from a script.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::Write;
 use std::net::TcpListener;
-use std::sync::{Arc, Mutex};
 use std::thread;
 use std::time::Duration;
 
@@ -13,126 +12,9 @@ use lingo::llm::{
     Message, Params, Prompts, Provider, RewardRequest, Run, Settings, Transcript,
 };
 
-/// One scripted reply.
-#[derive(Clone)]
-struct Reply {
-    status: u16,
-    body: String,
-    delay: Duration,
-    headers: Vec<(&'static str, String)>,
-}
-
-fn ok(body: String) -> Reply {
-    Reply {
-        status: 200,
-        body,
-        delay: Duration::ZERO,
-        headers: vec![],
-    }
-}
-
-fn status(code: u16, body: &str) -> Reply {
-    Reply {
-        status: code,
-        body: body.to_string(),
-        delay: Duration::ZERO,
-        headers: vec![],
-    }
-}
-
-/// A completion body as servers send it.
-fn completion(content: &str) -> String {
-    serde_json::json!({
-        "id": "chatcmpl-1",
-        "object": "chat.completion",
-        "created": 1,
-        "model": "test-model-2026-01",
-        "choices": [{"index": 0, "message": {"role": "assistant", "content": content}, "finish_reason": "stop"}],
-        "usage": {"prompt_tokens": 11, "completion_tokens": 7, "total_tokens": 18}
-    })
-    .to_string()
-}
-
-/// A request the server received: headers (lowercased names) and body.
-#[derive(Clone, Debug)]
-struct Received {
-    headers: Vec<(String, String)>,
-    body: serde_json::Value,
-}
-
-impl Received {
-    fn header(&self, name: &str) -> Option<&str> {
-        self.headers
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.as_str())
-    }
-}
-
-struct Server {
-    url: String,
-    received: Arc<Mutex<Vec<Received>>>,
-}
-
-/// Read one request: its headers (lowercased names) and body.
-fn read_request(stream: &std::net::TcpStream) -> (Vec<(String, String)>, Vec<u8>) {
-    let mut reader = BufReader::new(stream.try_clone().unwrap());
-    let mut headers = Vec::new();
-    let mut line = String::new();
-    reader.read_line(&mut line).unwrap(); // request line
-    loop {
-        line.clear();
-        reader.read_line(&mut line).unwrap();
-        let l = line.trim_end();
-        if l.is_empty() {
-            break;
-        }
-        if let Some((n, v)) = l.split_once(':') {
-            headers.push((n.trim().to_ascii_lowercase(), v.trim().to_string()));
-        }
-    }
-    let len: usize = headers
-        .iter()
-        .find(|(n, _)| n == "content-length")
-        .map_or(0, |(_, v)| v.parse().unwrap());
-    let mut body = vec![0; len];
-    reader.read_exact(&mut body).unwrap();
-    (headers, body)
-}
-
-/// Serve `replies` in order (the last one repeats), one per connection.
-fn serve(replies: Vec<Reply>) -> Server {
-    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
-    let url = format!("http://{}/v1", listener.local_addr().unwrap());
-    let received = Arc::new(Mutex::new(Vec::new()));
-    let log = received.clone();
-    thread::spawn(move || {
-        let mut i = 0;
-        for stream in listener.incoming() {
-            let Ok(mut stream) = stream else { continue };
-            let reply = replies[i.min(replies.len() - 1)].clone();
-            i += 1;
-            let (headers, body) = read_request(&stream);
-            log.lock().unwrap().push(Received {
-                headers,
-                body: serde_json::from_slice(&body).unwrap_or(serde_json::Value::Null),
-            });
-            thread::sleep(reply.delay);
-            let mut head = format!(
-                "HTTP/1.1 {} X\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n",
-                reply.status,
-                reply.body.len()
-            );
-            for (n, v) in &reply.headers {
-                head.push_str(&format!("{n}: {v}\r\n"));
-            }
-            head.push_str("\r\n");
-            let _ = stream.write_all(head.as_bytes());
-            let _ = stream.write_all(reply.body.as_bytes());
-        }
-    });
-    Server { url, received }
-}
+#[path = "../support/chat_server.rs"]
+mod chat_server;
+use chat_server::{completion, ok, read_request, serve, status, Server};
 
 fn provider(server: &Server) -> HttpProvider {
     let mut c = EndpointConfig::new(&server.url, "test-model");

@@ -32,7 +32,7 @@ def rows(path):
     for line in path.read_text().splitlines():
         r = json.loads(line)
         r.pop("wall_s")
-        out[(r["task"], r["program_hash"], r["seed"])] = r
+        out[(r["task"], r["program"], r["program_hash"], r["seed"])] = r
     return out
 
 
@@ -69,5 +69,5 @@ def rows_skipping_torn(path):
         except json.JSONDecodeError:
             continue
         r.pop("wall_s")
-        out[(r["task"], r["program_hash"], r["seed"])] = r
+        out[(r["task"], r["program"], r["program_hash"], r["seed"])] = r
     return out
