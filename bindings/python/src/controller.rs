@@ -124,11 +124,11 @@ impl Controller {
             match value {
                 Some(v) => {
                     found += 1;
-                    if let Err(got) = fill(&v, &mut self.scratch[range]) {
+                    if let Err(m) = fill(&v, &mut self.scratch[range]) {
                         return Err(errors::act(
                             py,
                             "width",
-                            format!("`{name}` takes {} value(s), got {got}", self.widths[i]),
+                            format!("`{name}` {}", m.describe(self.widths[i])),
                         ));
                     }
                 }
@@ -200,14 +200,11 @@ impl Controller {
         py: Python<'py>,
         inputs: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        if let Err(got) = fill(inputs, &mut self.scratch) {
+        if let Err(m) = fill(inputs, &mut self.scratch) {
             return Err(errors::act(
                 py,
                 "width",
-                format!(
-                    "the flat inputs take {} value(s), got {got}",
-                    self.scratch.len()
-                ),
+                format!("the flat inputs {}", m.describe(self.scratch.len())),
             ));
         }
         self.run(py)
@@ -525,14 +522,15 @@ impl PandaPolicy {
             ("observation", &mut self.observation),
             ("desired_goal", &mut self.goal),
         ] {
-            if let Err(got) = fill(&obs.get_item(key)?, buf) {
+            if let Err(m) = fill(&obs.get_item(key)?, buf) {
+                let expected = buf.len();
                 return Err(errors::act(
                     py,
                     "width",
                     format!(
-                        "{}'s `{key}` has {} value(s), got {got}",
+                        "{}'s `{key}` {}",
                         self.task.env_name(),
-                        buf.len()
+                        m.describe(expected)
                     ),
                 ));
             }

@@ -94,10 +94,10 @@ impl PandaEnv {
         py: Python<'py>,
         action: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyDict>, f64, bool, bool, bool)> {
-        if let Err(got) = values::fill(action, &mut self.action) {
+        if let Err(m) = values::fill(action, &mut self.action) {
             return Err(PyValueError::new_err(format!(
-                "the action has {} value(s), got {got}",
-                self.action.len()
+                "the action {}",
+                m.describe(self.action.len())
             )));
         }
         let s = self.env.step(&self.action).map_err(env_error)?;
@@ -280,10 +280,10 @@ impl PandaVecEnv {
     )> {
         let (n, a) = (self.envs.len(), self.envs[0].action_dim());
         let mut flat = vec![0.0; n * a];
-        if let Err(got) = values::fill(actions, &mut flat) {
+        if let Err(m) = values::fill_any_shape(actions, &mut flat) {
             return Err(PyValueError::new_err(format!(
-                "actions must be ({n}, {a}): {} values, got {got}",
-                n * a
+                "actions are ({n}, {a}): the batch {}",
+                m.describe(n * a)
             )));
         }
         let (base, episodes) = (self.base_seed, &mut self.episodes);

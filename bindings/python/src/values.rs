@@ -3,7 +3,7 @@
 
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyList};
+use pyo3::types::{PyBytes, PyDict, PyFloat, PyList, PyString};
 
 /// A JSON value as the Python object `json.loads` would give.
 pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
@@ -33,19 +33,55 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound
     })
 }
 
-/// Write the numbers of `value` (a number, a bool, a sequence or a numpy
-/// array of any float or int dtype) into `out`, which must be exactly
-/// as long; the error is how many values there were. Tried in order of
-/// cost: a float, a contiguous float64 or float32 array, then anything
-/// `numpy.asarray` would take.
-pub fn fill(value: &Bound<'_, PyAny>, out: &mut [f64]) -> Result<(), usize> {
+/// Why a value could not fill an input.
+#[derive(Debug)]
+pub enum Mismatch {
+    /// It held this many numbers.
+    Count(usize),
+    /// It is not numbers at all (its Python type).
+    NotNumbers(String),
+    /// An array of more than one dimension where one was expected.
+    Shape(Vec<usize>),
+}
+
+impl Mismatch {
+    /// The problem, for a message that names the input first.
+    pub fn describe(&self, expected: usize) -> String {
+        match self {
+            Mismatch::Count(got) => format!("takes {expected} value(s), got {got}"),
+            Mismatch::NotNumbers(ty) => format!("takes {expected} number(s), not a {ty}"),
+            Mismatch::Shape(shape) => {
+                format!(
+                    "takes {expected} value(s) in one dimension, not an array of shape {shape:?}"
+                )
+            }
+        }
+    }
+}
+
+/// Write the numbers of `value` (a number, a bool, a sequence or a 0- or
+/// 1-D numpy array of any float or int dtype) into `out`, which must be
+/// exactly as long. Tried in order of cost: a float, a contiguous float64
+/// or float32 array, then anything else numpy converts to numbers. `None`
+/// and text are refused (numpy would make NaN of one and parse the other).
+pub fn fill(value: &Bound<'_, PyAny>, out: &mut [f64]) -> Result<(), Mismatch> {
+    fill_shaped(value, out, false)
+}
+
+/// [`fill`] from an array of any shape, read in C order (a batch of
+/// actions).
+pub fn fill_any_shape(value: &Bound<'_, PyAny>, out: &mut [f64]) -> Result<(), Mismatch> {
+    fill_shaped(value, out, true)
+}
+
+fn fill_shaped(value: &Bound<'_, PyAny>, out: &mut [f64], any_shape: bool) -> Result<(), Mismatch> {
     if let Ok(f) = value.cast::<PyFloat>() {
         return match out {
             [one] => {
                 *one = f.value();
                 Ok(())
             }
-            _ => Err(1),
+            _ => Err(Mismatch::Count(1)),
         };
     }
     if let Ok(a) = value.cast::<PyArray1<f64>>() {
@@ -62,40 +98,48 @@ pub fn fill(value: &Bound<'_, PyAny>, out: &mut [f64]) -> Result<(), usize> {
             return copy_iter(s.iter().map(|&x| f64::from(x)), out);
         }
     }
+    let not_numbers = || {
+        Mismatch::NotNumbers(
+            value
+                .get_type()
+                .name()
+                .map_or_else(|_| "value".into(), |n| n.to_string()),
+        )
+    };
+    if value.is_none() || value.is_instance_of::<PyString>() || value.is_instance_of::<PyBytes>() {
+        return Err(not_numbers());
+    }
     if let Ok(x) = value.extract::<f64>() {
         return match out {
             [one] => {
                 *one = x;
                 Ok(())
             }
-            _ => Err(1),
+            _ => Err(Mismatch::Count(1)),
         };
     }
-    match value.extract::<Vec<f64>>() {
-        Ok(v) => copy_iter(v.into_iter(), out),
-        Err(_) => {
-            // A strided or int array, a tuple of numpy scalars…: numpy
-            // converts.
-            let a = as_f64_array(value).map_err(|_| 0usize)?;
-            let a = a.readonly();
-            copy_iter(a.as_array().iter().copied(), out)
-        }
+    if let Ok(v) = value.extract::<Vec<f64>>() {
+        return copy_iter(v.into_iter(), out);
     }
-}
-
-/// `value` as a new contiguous 1-D float64 array (`numpy.asarray` and a
-/// reshape); strings and objects numpy cannot convert are an error.
-fn as_f64_array<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let np = value.py().import("numpy")?;
+    // A strided, int or N-D array, a tuple of numpy scalars…: numpy
+    // converts, and refuses what is not numbers.
+    let np = value.py().import("numpy").map_err(|_| not_numbers())?;
     let a = np
-        .call_method1("ascontiguousarray", (value, "float64"))?
-        .call_method1("reshape", (-1,))?;
-    Ok(a.cast_into::<PyArray1<f64>>()?)
+        .call_method1("asarray", (value, "float64"))
+        .map_err(|_| not_numbers())?;
+    let a = a
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| not_numbers())?;
+    if !any_shape && a.ndim() > 1 {
+        return Err(Mismatch::Shape(a.shape().to_vec()));
+    }
+    let a = a.readonly();
+    copy_iter(a.as_array().iter().copied(), out)
 }
 
-fn copy_iter(values: impl ExactSizeIterator<Item = f64>, out: &mut [f64]) -> Result<(), usize> {
+fn copy_iter(values: impl ExactSizeIterator<Item = f64>, out: &mut [f64]) -> Result<(), Mismatch> {
     if values.len() != out.len() {
-        return Err(values.len());
+        return Err(Mismatch::Count(values.len()));
     }
     for (o, v) in out.iter_mut().zip(values) {
         *o = v;

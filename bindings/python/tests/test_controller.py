@@ -154,6 +154,15 @@ def test_runtime_errors_are_act_errors():
     with pytest.raises(lingo.ActError) as e:
         lingo.Controller("fn controller(gripper_position) { gripper_position }", "manipulator-reward")
     assert e.value.kind == "kind"
+    # None, text and arrays of the wrong shape are refused, not made NaN
+    # or flattened.
+    for bad in (None, "0.1", "abc", np.zeros((1, 3)), [[0.0, 0.0, 0.0]]):
+        with pytest.raises(lingo.ActError) as e:
+            reach(gripper_position=bad, target_position=[0, 0, 0])
+        assert e.value.kind == "width" and "gripper_position" in str(e.value)
+    # Numbers of any numeric type and layout are taken.
+    for good in (np.zeros(6)[::2], np.zeros(3, dtype=np.int32), np.zeros(3, dtype=np.float32), (0, 0, 0)):
+        np.testing.assert_array_equal(reach(gripper_position=good, target_position=[0.01, 0, 0]), [0.01, 0, 0])
     # Every lingo error is a LingoError.
     assert issubclass(lingo.CheckError, lingo.LingoError) and issubclass(lingo.ActError, lingo.LingoError)
 

@@ -36,6 +36,15 @@ def test_the_spaces_and_rewards_are_panda_gyms():
     assert env.spec.max_episode_steps == 100
 
 
+def test_options_reach_the_env_and_rendering_is_refused_clearly():
+    env = gym.make("lingo/PandaReach-v3", reward_type="dense")
+    env.reset(seed=0)
+    _, reward, *_ = env.step(np.zeros(3, dtype=np.float32))
+    assert reward < 0 and reward != -1.0
+    with pytest.raises(ValueError, match="do not render"):
+        gym.make("lingo/PandaReach-v3", render_mode="rgb_array")
+
+
 def test_td3_with_her_runs_on_lingo_panda_reach():
     from stable_baselines3 import HerReplayBuffer, TD3
 

@@ -56,13 +56,19 @@ class PandaEnv(gym.Env):
     ``"dense"`` (−distance); ``control_type``: ``"ee"`` (end-effector
     displacements, panda_gym's default) or ``"joints"``. Episodes end on
     success (``terminated``) or after the task's step limit (``truncated``,
-    applied by the ``TimeLimit`` wrapper ``gymnasium.make`` adds).
+    applied by the ``TimeLimit`` wrapper ``gymnasium.make`` adds). There
+    is no rendering: ``render_mode`` must be ``None``.
     """
 
     metadata = {"render_modes": []}
 
-    def __init__(self, task: str = "PandaReach", reward_type: str = "sparse", control_type: str = "ee"):
+    def __init__(self, task: str = "PandaReach", reward_type: str = "sparse", control_type: str = "ee",
+                 render_mode: Optional[str] = None):
         super().__init__()
+        if render_mode is not None:
+            # Said at once rather than returning no frames later.
+            raise ValueError(f"lingo's Panda envs do not render (render_mode={render_mode!r}); "
+                             "leave render_mode unset, or render panda_gym's env from the same seed")
         self._native = _lingo.PandaEnv(task, reward_type, control_type)
         self.task = task
         self.reward_type = reward_type
