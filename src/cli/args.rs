@@ -310,6 +310,11 @@ pub enum Command {
         /// fit into a simulated second depends on the machine.
         #[arg(long)]
         simulate: bool,
+        /// With --simulate: after each turn, draw its run as a contact
+        /// sheet of 8 frames into DIR/turn-N.png (as the paper's drawer and
+        /// moonwalk sessions show them).
+        #[arg(long, value_name = "DIR", requires = "simulate")]
+        contact_sheets: Option<PathBuf>,
         #[command(flatten)]
         llm: LlmArgs,
     },

@@ -5,7 +5,7 @@ use std::io::BufRead;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use super::args::{LlmArgs, RobotArg};
 use super::generate::{provider, report};
@@ -23,15 +23,20 @@ pub fn run(
     robot_arg: RobotArg,
     coder_only: bool,
     transcript_path: Option<PathBuf>,
-    simulate: bool,
+    // `Some` to simulate each turn, with the directory for its contact
+    // sheets when asked for.
+    simulate: Option<Option<PathBuf>>,
     llm: &LlmArgs,
 ) -> Result<ExitCode> {
     let robot = robot_arg.reward_robot();
     // MuJoCo's model only when it is used.
     let model = simulate
+        .is_some()
         .then(|| robot_arg.0.simulation().load())
         .transpose()?;
-    let mut world = model.as_ref().map(|m| World::new(robot_arg.0, m));
+    let mut world = model
+        .as_ref()
+        .map(|m| World::new(robot_arg.0, m, simulate.clone().flatten()));
     let prompts = Prompts::bundled()?;
     let (provider, settings) = provider(llm)?;
     let path = transcript_path
@@ -154,10 +159,11 @@ struct World<'m> {
     data: Data<'m>,
     settings: PlannerSettings,
     turn: u64,
+    sheets: Option<PathBuf>,
 }
 
 impl<'m> World<'m> {
-    fn new(kind: Robot, model: &'m MjModel) -> Self {
+    fn new(kind: Robot, model: &'m MjModel, sheets: Option<PathBuf>) -> Self {
         let robot = kind.simulation();
         let mut data = MjData::new(model);
         robot.reset(model, &mut data, 0);
@@ -167,6 +173,7 @@ impl<'m> World<'m> {
             data,
             settings: PlannerSettings::for_robot(kind),
             turn: 0,
+            sheets,
         }
     }
 
@@ -212,6 +219,18 @@ impl<'m> World<'m> {
                 .map(|(n, v)| format!("{n} {v:.3}"))
                 .collect();
             println!("now: {}", shown.join(", "));
+        }
+        if let Some(dir) = &self.sheets {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+            let path = dir.join(format!("turn-{}.png", self.turn));
+            // A machine without a renderer still gets the turn's results.
+            if let Err(e) = super::mpc::write_video(self.robot, &traj, &path, 8, 25.0) {
+                super::output::note!(
+                    "no contact sheet for turn {}: {}",
+                    self.turn,
+                    super::render_error(&e)
+                );
+            }
         }
         Ok(())
     }

@@ -212,8 +212,15 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             coder_only,
             transcript,
             simulate,
+            contact_sheets,
             llm,
-        } => chat::run(robot, coder_only, transcript, simulate, &llm),
+        } => chat::run(
+            robot,
+            coder_only,
+            transcript,
+            simulate.then_some(contact_sheets),
+            &llm,
+        ),
     }
 }
 

@@ -323,7 +323,7 @@ fn is_mp4(path: &Path, fps: f64) -> Result<bool> {
 
 /// `--video`: a contact sheet (.png) or an MP4. The run's results are
 /// already written, so a machine without a renderer loses nothing else.
-fn write_video(
+pub(crate) fn write_video(
     robot: &dyn MujocoRobot,
     traj: &Trajectory,
     path: &Path,

@@ -333,9 +333,17 @@ fn generate_never_replaces_a_program_without_force_and_a_failed_run_keeps_the_go
 #[test]
 fn chat_simulates_each_turn_in_real_time() {
     let dir = temp_dir("chat-simulate");
+    let sheets = dir.join("sheets");
     let out = chat(
         &dir,
-        &["chat", "--robot", "quadruped", "--simulate"],
+        &[
+            "chat",
+            "--robot",
+            "quadruped",
+            "--simulate",
+            "--contact-sheets",
+            &sheets.display().to_string(),
+        ],
         b"Lift front right paw\nHigher\n",
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -353,5 +361,14 @@ fn chat_simulates_each_turn_in_real_time() {
         "{stdout}"
     );
     assert_eq!(stdout.matches("now: torso_x").count(), 2, "{stdout}");
+    // One contact sheet per turn, or a note saying why there is none.
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    for turn in [1, 2] {
+        assert!(
+            sheets.join(format!("turn-{turn}.png")).is_file()
+                || stderr.contains(&format!("no contact sheet for turn {turn}")),
+            "{stderr}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
