@@ -48,6 +48,34 @@ pub(crate) fn report(answer: &str, schema: &lingo::lang::schema::Schema) -> Repo
     }
 }
 
+/// The checked program of `source` (a program or a raw answer) for a
+/// schema of the kind wanted: what both compile entry points start from.
+/// A rejected program is `LINGO_ERROR_CHECK` with the rendered
+/// diagnostics as its message.
+pub(crate) unsafe fn checked_program<'a>(
+    schema: *const lingo_schema,
+    source: *const c_char,
+    source_len: usize,
+    controller: bool,
+) -> Result<(&'a lingo::lang::schema::Schema, lingo::lang::ir::Program), Failure> {
+    let schema = &handle(schema, "schema")?.schema;
+    let source = text(source, source_len, "source")?;
+    if schema.is_controller() != controller {
+        let kind = |c: bool| if c { "controller" } else { "reward" };
+        return Err(lingo::runtime::RuntimeError::WrongKind {
+            schema: schema.name.clone(),
+            actual: kind(!controller),
+            wanted: kind(controller),
+        }
+        .into());
+    }
+    let r = report(source, schema);
+    match r.check.result.program {
+        Some(program) => Ok((schema, program)),
+        None => Err(Failure::new(lingo_status::LINGO_ERROR_CHECK, r.rendered)),
+    }
+}
+
 fn c_string(s: String) -> CString {
     CString::new(s.replace('\0', "\\0")).unwrap_or_default()
 }

@@ -5,10 +5,8 @@ use std::ffi::{c_char, CString};
 
 use lingo::runtime::{Controller, RuntimeError};
 
-use crate::check::report;
-use crate::guard::{
-    self, c_str, guard, handle, handle_mut, out_ptr, put, text, Failure, MessageBuf,
-};
+use crate::check::checked_program;
+use crate::guard::{self, c_str, guard, handle, handle_mut, out_ptr, put, Failure, MessageBuf};
 use crate::lingo_schema;
 use crate::lingo_status;
 
@@ -44,20 +42,7 @@ pub unsafe extern "C" fn lingo_controller_compile(
 ) -> lingo_status {
     guard(error, error_size, || {
         out_ptr(out, "out")?;
-        let schema = &handle(schema, "schema")?.schema;
-        let source = text(source, source_len, "source")?;
-        if !schema.is_controller() {
-            return Err(RuntimeError::WrongKind {
-                schema: schema.name.clone(),
-                actual: "reward",
-                wanted: "controller",
-            }
-            .into());
-        }
-        let r = report(source, schema);
-        let Some(program) = r.check.result.program else {
-            return Err(Failure::new(lingo_status::LINGO_ERROR_CHECK, r.rendered));
-        };
+        let (schema, program) = checked_program(schema, source, source_len, true)?;
         let template = Controller::from_program(program, schema)?;
         let inputs = template.inputs();
         let names = inputs

@@ -3,10 +3,10 @@
 use std::ffi::{c_char, CString};
 
 use lingo::lang::compile::ArgValue;
-use lingo::runtime::{RewardProgram, RuntimeError};
+use lingo::runtime::RewardProgram;
 
-use crate::check::report;
-use crate::guard::{self, guard, handle, out_ptr, put, text, Failure};
+use crate::check::checked_program;
+use crate::guard::{self, guard, handle, out_ptr, put, Failure};
 use crate::lingo_schema;
 use crate::lingo_status;
 
@@ -96,20 +96,7 @@ pub unsafe extern "C" fn lingo_reward_compile(
 ) -> lingo_status {
     guard(error, error_size, || {
         out_ptr(out, "out")?;
-        let schema = &handle(schema, "schema")?.schema;
-        let source = text(source, source_len, "source")?;
-        if schema.is_controller() {
-            return Err(RuntimeError::WrongKind {
-                schema: schema.name.clone(),
-                actual: "controller",
-                wanted: "reward",
-            }
-            .into());
-        }
-        let r = report(source, schema);
-        let Some(program) = r.check.result.program else {
-            return Err(Failure::new(lingo_status::LINGO_ERROR_CHECK, r.rendered));
-        };
+        let (schema, program) = checked_program(schema, source, source_len, false)?;
         put(
             out,
             lingo_reward {

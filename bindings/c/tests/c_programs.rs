@@ -1,19 +1,36 @@
 //! The C ABI from C: the error-path program in `tests/c` and the MuJoCo
 //! example in `examples/c`, each compiled with the system's `cc` against
-//! `include/lingo.h` and the static library this crate builds, then run.
+//! `include/lingo.h` and the static library of this crate, then run.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::OnceLock;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// `target/<profile>`, where cargo put `liblingo_c.a` (this test binary is
-/// in its `deps`).
-fn profile_dir() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    exe.parent().and_then(Path::parent).unwrap().to_path_buf()
+/// `liblingo_c.a`, built for these tests into a target directory of their
+/// own. cargo builds a crate's staticlib only when the crate itself is
+/// built, not for its tests, and names it without a hash, so the one in
+/// the workspace's `target/` may be missing or be a build of other
+/// features (`cargo build --workspace` gives lingo-c the crate's default
+/// ones, MuJoCo and all); a separate directory is also outside the lock
+/// the running `cargo test` holds.
+fn static_lib() -> &'static Path {
+    static LIB: OnceLock<PathBuf> = OnceLock::new();
+    LIB.get_or_init(|| {
+        let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("lingo-c");
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let done = Command::new(cargo)
+            .args(["build", "--quiet", "-p", "lingo-c", "--lib", "--target-dir"])
+            .arg(&target)
+            .current_dir(repo())
+            .output()
+            .expect("running cargo build -p lingo-c");
+        assert!(done.status.success(), "{}", text(&done));
+        target.join("debug/liblingo_c.a")
+    })
 }
 
 /// Compile C sources into an executable in the test's scratch directory.
@@ -32,7 +49,7 @@ fn cc(name: &str, sources: &[PathBuf], extra: &[String]) -> PathBuf {
     .arg(repo().join("bindings/c/include"))
     .args(sources)
     .args(extra)
-    .arg(profile_dir().join("liblingo_c.a"))
+    .arg(static_lib())
     .args(["-lpthread", "-ldl", "-lm", "-o"])
     .arg(&out);
     let done = cmd.output().expect("running cc");
