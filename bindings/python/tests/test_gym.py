@@ -41,7 +41,8 @@ def test_options_reach_the_env_and_rendering_is_refused_clearly():
     env.reset(seed=0)
     _, reward, *_ = env.step(np.zeros(3, dtype=np.float32))
     assert reward < 0 and reward != -1.0
-    with pytest.raises(ValueError, match="do not render"):
+    # Gymnasium warns first that the mode is not in the env's metadata.
+    with pytest.warns(UserWarning, match="render_mode"), pytest.raises(ValueError, match="do not render"):
         gym.make("lingo/PandaReach-v3", render_mode="rgb_array")
 
 
