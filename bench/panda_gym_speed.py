@@ -27,8 +27,9 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 ENVS = ["PandaReach", "PandaPush", "PandaSlide", "PandaPickAndPlace", "PandaStack"]
 
 
-def panda_gym_rate(name, steps):
-    env = gym.make(name + "-v3")
+def env_rate(env, steps):
+    """Steps per second of a Gymnasium env under seeded random actions,
+    resets included (each episode from the next seed)."""
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     episode = 0
@@ -38,7 +39,12 @@ def panda_gym_rate(name, steps):
         if terminated or truncated:
             episode += 1
             env.reset(seed=episode)
-    rate = steps / (time.perf_counter() - start)
+    return steps / (time.perf_counter() - start)
+
+
+def panda_gym_rate(name, steps):
+    env = gym.make(name + "-v3")
+    rate = env_rate(env, steps)
     env.close()
     return rate
 

@@ -28,6 +28,7 @@ import panda_gym  # noqa: F401
 
 import lingo
 from controllers import action, inputs, pick_and_place
+from panda_gym_speed import env_rate
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -59,19 +60,6 @@ def states(n, seed=0):
         )
         for _ in range(n)
     ]
-
-
-def env_rate(env, steps):
-    env.reset(seed=0)
-    rng = np.random.default_rng(0)
-    episode = 0
-    start = time.perf_counter()
-    for _ in range(steps):
-        _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
-        if terminated or truncated:
-            episode += 1
-            env.reset(seed=episode)
-    return steps / (time.perf_counter() - start)
 
 
 def main():

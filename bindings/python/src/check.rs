@@ -211,6 +211,30 @@ impl CheckResult {
         ))
     }
 
+    /// The checked program of `source` for a schema of the kind wanted (a
+    /// controller's or a reward program's): `ActError` of kind `kind` for
+    /// the other kind, `CheckError` when the checker rejects it.
+    pub(crate) fn program(
+        py: Python<'_>,
+        source: &str,
+        schema: &lingo::lang::schema::Schema,
+        controller: bool,
+    ) -> PyResult<lingo::lang::ir::Program> {
+        if schema.is_controller() != controller {
+            let kind = |c: bool| if c { "controller" } else { "reward" };
+            return Err(crate::errors::runtime(
+                py,
+                lingo::runtime::RuntimeError::WrongKind {
+                    schema: schema.name.clone(),
+                    actual: kind(!controller),
+                    wanted: kind(controller),
+                },
+            ));
+        }
+        let (result, check) = CheckResult::new(py, source, schema)?;
+        check.result.program.ok_or_else(|| result.into_error(py))
+    }
+
     /// The `CheckError` for a result that is not ok.
     pub(crate) fn into_error(self, py: Python<'_>) -> PyErr {
         let first = self

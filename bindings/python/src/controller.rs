@@ -55,20 +55,7 @@ impl Controller {
         schema: Py<Schema>,
     ) -> PyResult<Controller> {
         let s = &schema.get().schema;
-        if !s.is_controller() {
-            return Err(errors::runtime(
-                py,
-                lingo::runtime::RuntimeError::WrongKind {
-                    schema: s.name.clone(),
-                    actual: "reward",
-                    wanted: "controller",
-                },
-            ));
-        }
-        let (result, check) = CheckResult::new(py, source, s)?;
-        let Some(program) = check.result.program else {
-            return Err(result.into_error(py));
-        };
+        let program = CheckResult::program(py, source, s, true)?;
         let mut read = vec![false; s.inputs.len()];
         for &i in &program.inputs {
             read[i] = true;
@@ -137,14 +124,7 @@ impl Controller {
             }
         }
         if !missing.is_empty() {
-            return Err(errors::act(
-                py,
-                "missing_input",
-                format!(
-                    "missing input(s): {} (the program reads them)",
-                    missing.join(", ")
-                ),
-            ));
+            return Err(errors::missing_inputs(py, &missing));
         }
         if found < given {
             let unknown: Vec<String> = [inputs, kwargs]
@@ -342,16 +322,8 @@ impl Controller {
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
         let me = slf.borrow();
-        let args = PyTuple::new(
-            py,
-            [
-                me.source.clone().into_pyobject(py)?.into_any(),
-                me.schema.clone_ref(py).into_bound(py).into_any(),
-            ],
-        )?;
-        Ok((py.get_type::<Controller>().into_any(), args))
+        crate::schema::rebuilt_from(slf.as_any(), &me.source, &me.schema)
     }
 
     fn __repr__(&self) -> String {
@@ -429,14 +401,7 @@ impl Controller {
             columns.push(Some((a, self.offsets[i], w)));
         }
         if !missing.is_empty() {
-            return Err(errors::act(
-                py,
-                "missing_input",
-                format!(
-                    "missing input(s): {} (the program reads them)",
-                    missing.join(", ")
-                ),
-            ));
+            return Err(errors::missing_inputs(py, &missing));
         }
         Ok((n.unwrap_or(0), columns))
     }

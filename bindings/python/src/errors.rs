@@ -50,3 +50,15 @@ pub fn act(py: Python<'_>, kind: &str, message: String) -> PyErr {
     let _ = err.value(py).setattr("kind", kind);
     err
 }
+
+/// The `ActError` for inputs the program reads but the call left out.
+pub fn missing_inputs(py: Python<'_>, missing: &[&str]) -> PyErr {
+    act(
+        py,
+        "missing_input",
+        format!(
+            "missing input(s): {} (the program reads them)",
+            missing.join(", ")
+        ),
+    )
+}

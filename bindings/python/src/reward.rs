@@ -35,20 +35,7 @@ impl RewardProgram {
     fn new(py: Python<'_>, source: &str, schema: &Bound<'_, PyAny>) -> PyResult<RewardProgram> {
         let schema = Schema::resolve(schema)?;
         let s = &schema.get().schema;
-        if s.is_controller() {
-            return Err(errors::runtime(
-                py,
-                lingo::runtime::RuntimeError::WrongKind {
-                    schema: s.name.clone(),
-                    actual: "controller",
-                    wanted: "reward",
-                },
-            ));
-        }
-        let (result, check) = CheckResult::new(py, source, s)?;
-        let Some(program) = check.result.program else {
-            return Err(result.into_error(py));
-        };
+        let program = CheckResult::program(py, source, s, false)?;
         let compiled = Compiled::from_program(program, s).map_err(|e| errors::runtime(py, e))?;
         Ok(RewardProgram {
             compiled,
@@ -106,15 +93,7 @@ impl RewardProgram {
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
         let me = slf.get();
-        let args = PyTuple::new(
-            py,
-            [
-                me.source.clone().into_pyobject(py)?.into_any(),
-                me.schema.clone_ref(py).into_bound(py).into_any(),
-            ],
-        )?;
-        Ok((py.get_type::<RewardProgram>().into_any(), args))
+        crate::schema::rebuilt_from(slf.as_any(), &me.source, &me.schema)
     }
 }

@@ -161,3 +161,22 @@ impl Schema {
         format!("<Schema {} ({})>", self.schema.name, self.kind())
     }
 }
+
+/// What `__reduce__` returns for an object rebuilt from program text and a
+/// schema (a controller, a reward program): its class and the two
+/// arguments, so it pickles as its source and its schema.
+pub(crate) fn rebuilt_from<'py>(
+    obj: &Bound<'py, PyAny>,
+    source: &str,
+    schema: &Py<Schema>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    let py = obj.py();
+    let args = PyTuple::new(
+        py,
+        [
+            source.into_pyobject(py)?.into_any(),
+            schema.clone_ref(py).into_bound(py).into_any(),
+        ],
+    )?;
+    Ok((obj.get_type().into_any(), args))
+}

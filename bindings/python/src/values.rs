@@ -76,13 +76,7 @@ pub fn fill_any_shape(value: &Bound<'_, PyAny>, out: &mut [f64]) -> Result<(), M
 
 fn fill_shaped(value: &Bound<'_, PyAny>, out: &mut [f64], any_shape: bool) -> Result<(), Mismatch> {
     if let Ok(f) = value.cast::<PyFloat>() {
-        return match out {
-            [one] => {
-                *one = f.value();
-                Ok(())
-            }
-            _ => Err(Mismatch::Count(1)),
-        };
+        return one(f.value(), out);
     }
     if let Ok(a) = value.cast::<PyArray1<f64>>() {
         // SAFETY: the GIL is held for the whole copy and this crate keeps
@@ -110,13 +104,7 @@ fn fill_shaped(value: &Bound<'_, PyAny>, out: &mut [f64], any_shape: bool) -> Re
         return Err(not_numbers());
     }
     if let Ok(x) = value.extract::<f64>() {
-        return match out {
-            [one] => {
-                *one = x;
-                Ok(())
-            }
-            _ => Err(Mismatch::Count(1)),
-        };
+        return one(x, out);
     }
     if let Ok(v) = value.extract::<Vec<f64>>() {
         return copy_iter(v.into_iter(), out);
@@ -135,6 +123,17 @@ fn fill_shaped(value: &Bound<'_, PyAny>, out: &mut [f64], any_shape: bool) -> Re
     }
     let a = a.readonly();
     copy_iter(a.as_array().iter().copied(), out)
+}
+
+/// A single number into `out`, which must hold one.
+fn one(x: f64, out: &mut [f64]) -> Result<(), Mismatch> {
+    match out {
+        [slot] => {
+            *slot = x;
+            Ok(())
+        }
+        _ => Err(Mismatch::Count(1)),
+    }
 }
 
 fn copy_iter(values: impl ExactSizeIterator<Item = f64>, out: &mut [f64]) -> Result<(), Mismatch> {
