@@ -258,3 +258,31 @@ fn one_line_python_blocks_translate_and_parsing_at_last_counts_as_progress() {
         .collect();
     assert_eq!(codes, [(Code::UnboundedLoop, 5)], "{}", fixed.text);
 }
+
+#[test]
+fn a_python_assignment_is_declared_with_let_and_reported_once() {
+    // The shape of a Code-as-Policies answer: a query stored in a name.
+    let text = "apple = get_object_position(\"apple\")\nend_effector_to([apple[0], apple[1], apple[2] + 0.02])\n";
+    let s = schema("manipulator-baseline").unwrap();
+    let with_semicolons = "apple = get_object_position(\"apple\");\nend_effector_to([apple[0], apple[1], apple[2] + 0.02]);\n";
+    let result = check_source(with_semicolons, &s);
+    let undeclared: Vec<_> = result
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == Code::UnknownVariable)
+        .collect();
+    assert_eq!(undeclared.len(), 1, "{:?}", result.diagnostics);
+    assert!(undeclared[0]
+        .message
+        .contains("assigned before it is declared"));
+    let (fixed, n) = fix::fix_all(text, &s, 4);
+    assert!(n >= 2, "{fixed}");
+    assert!(
+        fixed.starts_with("let apple = get_object_position(\"apple\");"),
+        "{fixed}"
+    );
+    assert!(check_source(&fixed, &s).program.is_some(), "{fixed}");
+    // Assigning to a declared variable is untouched.
+    let fine = "let a = get_object_position(\"apple\");\na = get_object_position(\"box\");\nend_effector_to(a);\n";
+    assert!(check_source(fine, &s).program.is_some());
+}

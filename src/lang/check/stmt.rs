@@ -361,6 +361,39 @@ impl<'a> Checker<'a> {
         be: &'a rhai::BinaryExpr,
         out: &mut Vec<Stmt>,
     ) {
+        // Python's `x = ...` where Rhai declares with `let x = ...`: the
+        // habit of most answers in the Code-as-Policies style, whose
+        // programs are mostly queries stored in names.
+        if let RExpr::Variable(v, _, pos) = &be.lhs {
+            if op.get_op_assignment_info().is_none() && cx.lookup(&v.1).is_none() {
+                let span = self.span(*pos);
+                let name = v.1.to_string();
+                let rhs = self.expr(cx, &be.rhs);
+                self.error(
+                    Diagnostic::error(
+                        Code::UnknownVariable,
+                        span,
+                        format!("`{name}` is assigned before it is declared"),
+                    )
+                    .with_label("not declared")
+                    .with_help(format!(
+                        "Rhai declares a variable with `let`: `let {name} = ...;`"
+                    ))
+                    .with_fix(
+                        "declare it with `let`",
+                        Span::point(span.start),
+                        "let ",
+                    ),
+                );
+                // Declared from here on, so its uses do not each report it.
+                let ty = match rhs.ty {
+                    Ty::Float | Ty::Int | Ty::Bool | Ty::Vec(_) => rhs.ty,
+                    _ => Ty::Error,
+                };
+                cx.declare(&name, ty, true);
+                return;
+            }
+        }
         let Some((place, place_ty, place_span)) = self.place(cx, &be.lhs) else {
             let _ = self.expr(cx, &be.rhs);
             return;
