@@ -329,6 +329,7 @@ fn host_value(d: &Dynamic, ty: &ValueType) -> Result<OwnedArg, Box<EvalAltResult
         ValueType::Int => OwnedArg::Int(d.as_int().map_err(|_| "expected an int")?),
         ValueType::Float => OwnedArg::Float(scalar(d, "host argument")?),
         ValueType::Vec(_) | ValueType::Quat => OwnedArg::Vec(vector(d).ok_or("expected a vector")?),
+        ValueType::Name(_) => OwnedArg::Name(d.to_string()),
         _ => return Err("unsupported host argument".into()),
     })
 }
@@ -338,6 +339,7 @@ enum OwnedArg {
     Int(i64),
     Bool(bool),
     Vec(Vec<f64>),
+    Name(String),
 }
 
 /// Convert a recorded setter argument to the form the compiler records.
@@ -396,6 +398,7 @@ fn engine(schema: &Schema, calls: Recorder) -> (Engine, Rc<Cell<Instant>>) {
                                 OwnedArg::Int(i) => HostArg::Int(*i),
                                 OwnedArg::Bool(b) => HostArg::Bool(*b),
                                 OwnedArg::Vec(v) => HostArg::Vec(v),
+                                OwnedArg::Name(n) => HostArg::Name(n),
                             })
                             .collect();
                         let width = match decl.returns {

@@ -79,10 +79,19 @@ impl<'p> Compiler<'p> {
         }
         let mut evals = Vec::new();
         let mut readers = Vec::new();
+        // Names are literals (the checker allows nothing else), kept here
+        // rather than in a slot.
+        let mut names: Vec<Option<String>> = Vec::new();
         for a in args {
+            if let Expr::Name { name, .. } = &a.kind {
+                names.push(Some(name.clone()));
+                readers.push((Slot::None, a.ty));
+                continue;
+            }
             let tmp = self.alloc(a.ty);
             evals.push(self.store(fi, a, tmp)?);
             readers.push((tmp, a.ty));
+            names.push(None);
         }
         let (width, to_int) = match e.ty {
             Ty::Vec(n) => (n as usize, false),
@@ -103,6 +112,10 @@ impl<'p> Compiler<'p> {
             let result = {
                 let mut host_args = [HostArg::Float(0.0); MAX_PARAMS];
                 for (k, (slot, ty)) in readers.iter().enumerate() {
+                    if let Some(name) = &names[k] {
+                        host_args[k] = HostArg::Name(name);
+                        continue;
+                    }
                     host_args[k] = match (*slot, *ty) {
                         (Slot::Float(a), Ty::Vec(n)) => HostArg::Vec(&f.f[a..a + n as usize]),
                         (Slot::Float(a), _) => HostArg::Float(f.f[a]),

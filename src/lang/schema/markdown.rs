@@ -37,11 +37,25 @@ fn render_into(schema: &Schema, out: &mut String) -> std::fmt::Result {
         }
         ProgramKind::Reward => {
             writeln!(out, "\n## Program form\n")?;
-            writeln!(
-                out,
-                "A reward program: top-level calls to the functions below, each ended by `;`. \
-                 Start with `reset_reward();` and end each motion with `execute_plan(...);`."
-            )?;
+            if schema
+                .functions
+                .iter()
+                .any(|f| f.kind == FunctionKind::Plan)
+            {
+                writeln!(
+                    out,
+                    "A reward program: top-level calls to the functions below, each ended by `;`. \
+                     Start with `reset_reward();` and end each motion with `execute_plan(...);`."
+                )?;
+            } else {
+                // The Code-as-Policies baselines: commands run as they are called.
+                writeln!(
+                    out,
+                    "A program of calls to the primitives below, each ended by `;`, run in order: \
+                     each motion runs to completion before the next statement, and queries return \
+                     the robot's and the scene's state at that moment."
+                )?;
+            }
         }
     }
     if !schema.functions.is_empty() {

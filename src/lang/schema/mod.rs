@@ -111,7 +111,9 @@ pub struct EntitySet {
 /// What a schema function does, which decides how it is compiled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FunctionKind {
-    /// A pure function the host implements (RLBench's `is_close`).
+    /// A function the host implements, called where the program calls it:
+    /// a pure primitive (RLBench's `is_close`) or, in the Code-as-Policies
+    /// baseline schemas, a motion command that blocks until it is done.
     Host,
     /// Sets reward-term parameters; recorded in the reward specification.
     Setter,
@@ -193,6 +195,9 @@ pub enum HostArg<'a> {
     Bool(bool),
     /// A vector.
     Vec(&'a [f64]),
+    /// An entity name (always a literal in the program, so the checker has
+    /// already verified it belongs to the parameter's set).
+    Name(&'a str),
 }
 
 /// The implementation of a host primitive: reads its arguments, writes its
