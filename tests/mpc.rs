@@ -8,6 +8,9 @@ use lingo::mpc::run_programs;
 use lingo::mpc::PlannerSettings;
 use lingo::runtime::{Plan, RewardProgram};
 
+#[path = "mpc/baseline.rs"]
+mod baseline;
+
 fn plans(robot: Robot, source: &str) -> Vec<Plan> {
     let schema = robot.simulation().schema();
     RewardProgram::compile(source, &schema)

@@ -204,8 +204,15 @@ pub enum Command {
         /// program.
         #[arg(long, num_args = 1..)]
         reward: Vec<PathBuf>,
+        /// A Code-as-Policies baseline program (the `quadruped-baseline` or
+        /// `manipulator-baseline` primitives) to run on --task instead of a
+        /// reward: each primitive runs where the program calls it, carried
+        /// out by joint servos, inverse kinematics or (walking) the planner.
+        #[arg(long, value_name = "FILE", conflicts_with_all = ["reward", "realtime"], requires = "task")]
+        baseline: Option<PathBuf>,
         /// Simulated seconds, more than 0 and at most 3600 (default: the
-        /// plans' total duration).
+        /// plans' total duration; for --baseline, that of the task's
+        /// bundled reward program).
         #[arg(long, value_parser = parse_seconds)]
         seconds: Option<f64>,
         /// Seed of the start state and the planner's noise.
@@ -345,12 +352,21 @@ pub struct SweepArgs {
     /// With --samples: skip the Motion Descriptor (L2R's coder-only arm).
     #[arg(long, requires = "samples")]
     pub coder_only: bool,
+    /// The Code-as-Policies arm: programs over the baseline primitives
+    /// (`lingo schema --name quadruped-baseline`), run where they call them
+    /// by joint servos, inverse kinematics or the planner, and judged by
+    /// the same checks. Programs come from --programs DIR, from --samples K
+    /// (the baseline prompt), or else the bundled ones in
+    /// examples/baselines/ (tasks without one are left out).
+    #[arg(long, conflicts_with = "coder_only")]
+    pub baseline: bool,
     #[command(flatten)]
     pub llm: LlmArgs,
     /// Seeded runs per program (seeds 0 to N-1).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub seeds: u64,
-    /// Simulated seconds per run (default: each program's plans' total).
+    /// Simulated seconds per run (default: each program's plans' total;
+    /// with --baseline, that of the task's bundled reward program).
     #[arg(long, value_parser = parse_seconds)]
     pub seconds: Option<f64>,
     /// The results file (JSON lines; appended to).

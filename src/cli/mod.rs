@@ -169,6 +169,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Mpc {
             robot,
             reward,
+            baseline,
             seconds,
             seed,
             task,
@@ -187,6 +188,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             mpc::run(&mpc::Args {
                 robot: robot.map(|args::RobotArg(r)| r),
                 rewards: &reward,
+                baseline: baseline.as_deref(),
                 seconds,
                 seed,
                 task: task.as_deref(),
@@ -344,6 +346,8 @@ pub fn suggest_schemas(program: &str, diagnostics: &mut [lingo::lang::diagnostic
 pub struct CheckedProgram {
     /// The checked program.
     pub program: lingo::lang::ir::Program,
+    /// Its text (extracted from a raw answer).
+    pub source: String,
 }
 
 /// Read a program or raw answer and check it against `schema`; the
@@ -367,5 +371,8 @@ pub fn checked_source(name: &str, text: &str, schema: &Schema) -> Result<Checked
         )?;
         return Err(Rejected(format!("{name} does not check against {}", schema.name)).into());
     };
-    Ok(CheckedProgram { program })
+    Ok(CheckedProgram {
+        program,
+        source: checked.program,
+    })
 }

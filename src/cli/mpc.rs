@@ -19,6 +19,7 @@ use super::plot::{draw_time_series, Panel, XAxis};
 pub struct Args<'a> {
     pub robot: Option<Robot>,
     pub rewards: &'a [std::path::PathBuf],
+    pub baseline: Option<&'a Path>,
     pub seconds: Option<f64>,
     pub seed: u64,
     pub task: Option<&'a str>,
@@ -84,9 +85,15 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     if let Some(path) = a.video {
         is_mp4(path, a.fps)?;
     }
-    let schema = robot.schema();
+    let schema = match a.baseline {
+        Some(_) => robot_kind.baseline_schema(),
+        None => robot.schema(),
+    };
     // The programs: the files given, else the task's own.
     let mut sources: Vec<(String, String)> = Vec::new();
+    if let Some(path) = a.baseline {
+        sources.push((super::source_name(path), super::read_text(path)?));
+    }
     for path in a.rewards {
         sources.push((super::source_name(path), super::read_text(path)?));
     }
@@ -104,8 +111,14 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         ));
     }
     let mut plans: Vec<Plan> = Vec::new();
+    let mut baseline = None;
     for (name, text) in &sources {
         let checked = super::checked_source(name, text, &schema)?;
+        if a.baseline.is_some() {
+            // Run where it is called, so nothing to collect beforehand.
+            baseline = Some(checked.source.clone());
+            continue;
+        }
         let spec = RewardProgram::from_program(checked.program, &schema)?.run()?;
         if spec.plans.is_empty() {
             return Err(super::Rejected(format!(
@@ -132,9 +145,11 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             .with_toml(&text)
             .with_context(|| format!("in {}", p.display()))?;
     }
-    let total = a
-        .seconds
-        .unwrap_or_else(|| plans.iter().map(|p| p.duration).sum());
+    let total = match (a.seconds, task, &baseline) {
+        (Some(s), _, _) => s,
+        (None, Some(t), Some(_)) => lingo::mpc::baseline::episode_seconds(t)?,
+        _ => plans.iter().map(|p| p.duration).sum(),
+    };
     // Tenths of a simulated second: the bar's ETA is wall time per
     // simulated time, which is what a person waiting wants.
     let bar = super::output::bar((total * 10.0).round() as u64, "× 0.1 s simulated");
@@ -147,7 +162,13 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             ControlFlow::Continue(())
         }
     };
-    let (traj, stats) = if a.realtime {
+    let (traj, stats) = if let (Some(program), Some(t)) = (&baseline, task) {
+        let run = lingo::mpc::baseline::run_baseline(t, program, total, &settings, a.seed)?;
+        if let Some(why) = &run.stopped {
+            super::output::note!("the baseline program stopped early: {why}");
+        }
+        (run.trajectory, run.stats)
+    } else if a.realtime {
         run_realtime(robot, &plans, a.seconds, &settings, a.seed, progress)?
     } else {
         run_programs(robot, &plans, a.seconds, &settings, a.seed, progress)?

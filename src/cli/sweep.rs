@@ -221,7 +221,7 @@ fn generate_samples(a: &SweepArgs, k: u32) -> Result<()> {
                 robot: super::args::RobotArg(task.robot).reward_robot(),
                 instruction: task.instruction.to_string(),
                 coder_only: a.coder_only,
-                baseline: false,
+                baseline: a.baseline,
             };
             let mut transcript = Transcript::new("reward", req.to_json(), provider.describe());
             let result = generate_reward(
@@ -269,6 +269,14 @@ fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
     let mut programs = Vec::new();
     for task in chosen {
         let sources: Vec<(String, String)> = match &dir {
+            None if a.baseline => match lingo::mpc::baseline::bundled(task.name) {
+                Some((path, text)) => vec![(path, text.to_string())],
+                None if !a.tasks.is_empty() => bail!(
+                    "{} has no bundled baseline program; give --programs DIR",
+                    task.name
+                ),
+                None => continue,
+            },
             None => vec![(
                 format!("examples/rewards/{}", task.example),
                 task.program.to_string(),
@@ -298,7 +306,7 @@ fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
                 .ok()
                 .and_then(|t| serde_json::from_str::<Sample>(&t).ok())
                 .map(|s| s.checked);
-            programs.push(prepare(task, source, &text, known));
+            programs.push(prepare(task, source, &text, known, a.baseline));
         }
     }
     Ok(programs)
@@ -326,17 +334,32 @@ fn files_in(dir: &Path) -> Result<Vec<PathBuf>> {
 /// [`FIX_ROUNDS`] rounds of machine fixes, else never. A generated sample
 /// brings its own verdict (`known`): the repair loop already ran, and
 /// one it gave up on stays given up.
-fn prepare(task: &'static Task, source: String, text: &str, known: Option<Checked>) -> Program {
-    let schema = task.robot.simulation().schema();
+fn prepare(
+    task: &'static Task,
+    source: String,
+    text: &str,
+    known: Option<Checked>,
+    baseline: bool,
+) -> Program {
+    let schema = if baseline {
+        task.robot.baseline_schema()
+    } else {
+        task.robot.simulation().schema()
+    };
     let hash = lingo::llm::chat::sha256_hex(text.as_bytes())[..16].to_string();
     let first = lingo::runtime::check_answer(text, &schema);
-    let (checked, program) = match first.result.program {
-        _ if known == Some(Checked::Never) => (Checked::Never, None),
-        Some(p) => (known.unwrap_or(Checked::First), Some(p)),
-        None if first.program.is_empty() => (Checked::Never, None),
+    // How it checked, the program and the text that checked.
+    let (checked, program, checked_text) = match first.result.program {
+        _ if known == Some(Checked::Never) => (Checked::Never, None, None),
+        Some(p) => (
+            known.unwrap_or(Checked::First),
+            Some(p),
+            Some(first.program),
+        ),
+        None if first.program.is_empty() => (Checked::Never, None, None),
         None => {
             let mut text = first.program.clone();
-            let mut found = (Checked::Never, None);
+            let mut found = (Checked::Never, None, None);
             for round in 1..=FIX_ROUNDS {
                 let (fixed, applied) = fix::fix_all(&text, &schema, 1);
                 if applied == 0 {
@@ -344,13 +367,29 @@ fn prepare(task: &'static Task, source: String, text: &str, known: Option<Checke
                 }
                 text = fixed;
                 if let Some(p) = check_source(&text, &schema).program {
-                    found = (Checked::Repaired(round), Some(p));
+                    found = (Checked::Repaired(round), Some(p), Some(text));
                     break;
                 }
             }
             found
         }
     };
+    if baseline {
+        // Its primitives run where it calls them: nothing to collect first.
+        let source_text = program.and(checked_text);
+        return Program {
+            task,
+            source,
+            hash,
+            checked: if source_text.is_some() {
+                checked
+            } else {
+                Checked::Never
+            },
+            plans: Vec::new(),
+            baseline: source_text,
+        };
+    }
     let plans = program
         .and_then(|p| RewardProgram::from_program(p, &schema).ok())
         .and_then(|r| r.run().ok())
@@ -368,6 +407,7 @@ fn prepare(task: &'static Task, source: String, text: &str, known: Option<Checke
             checked
         },
         plans,
+        baseline: None,
     }
 }
 

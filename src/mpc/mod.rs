@@ -27,6 +27,7 @@
 //!
 //! After a run, [`video`] can redraw the recorded trajectory offscreen.
 
+pub mod baseline;
 pub mod cross_entropy;
 pub mod ilqg;
 pub mod planner;
@@ -67,6 +68,12 @@ pub enum MpcError {
         "planner: iLQG found no positive-definite control Hessian even with strong regularisation"
     )]
     NoDescent,
+    /// A reward or baseline program did not compile or failed to run.
+    #[error(transparent)]
+    Program(#[from] crate::runtime::RuntimeError),
+    /// A Code-as-Policies baseline run could not be set up.
+    #[error("baseline: {0}")]
+    Baseline(String),
     /// Frames could not be rendered or written.
     #[error("video: {0}")]
     Video(#[from] video::VideoError),

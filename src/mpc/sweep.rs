@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{run_programs, MpcError, PlannerSettings};
+use super::{baseline, run_programs, MpcError, PlannerSettings};
 use crate::envs::mujoco::tasks::Task;
 use crate::runtime::Plan;
 
@@ -42,8 +42,11 @@ pub struct Program {
     pub hash: String,
     /// How it got past the checker.
     pub checked: Checked,
-    /// Its plans (empty when it never checked).
+    /// Its plans (empty when it never checked, or for a baseline program).
     pub plans: Vec<Plan>,
+    /// A Code-as-Policies baseline program's checked text: run by
+    /// [`baseline::run_baseline`] instead of planned.
+    pub baseline: Option<String>,
 }
 
 /// One run of a sweep.
@@ -195,11 +198,23 @@ pub fn run_unit(
         lingo_version: env!("CARGO_PKG_VERSION").into(),
         commit: env!("LINGO_COMMIT").into(),
     };
-    if p.checked == Checked::Never || p.plans.is_empty() {
+    if p.checked == Checked::Never || (p.plans.is_empty() && p.baseline.is_none()) {
         return Ok(Some(record));
     }
-    let robot = p.task.robot.simulation();
-    let (traj, stats) = run_programs(robot, &p.plans, seconds, settings, unit.seed, progress)?;
+    let (traj, stats) = match &p.baseline {
+        Some(source) => {
+            let seconds = match seconds {
+                Some(s) => s,
+                None => baseline::episode_seconds(p.task)?,
+            };
+            let run = baseline::run_baseline(p.task, source, seconds, settings, unit.seed)?;
+            (run.trajectory, run.stats)
+        }
+        None => {
+            let robot = p.task.robot.simulation();
+            run_programs(robot, &p.plans, seconds, settings, unit.seed, progress)?
+        }
+    };
     if stats.stopped {
         return Ok(None);
     }

@@ -366,3 +366,57 @@ fn fix_reports_what_is_left_at_the_answers_own_lines_and_never_renames_across_sc
         "{stderr}"
     );
 }
+
+/// `mpc --baseline` runs a Code-as-Policies program and judges it; a
+/// reward program given as one is refused with the checker's diagnostics.
+#[test]
+fn mpc_runs_a_baseline_program_and_refuses_a_reward_as_one() {
+    let out_dir = std::env::temp_dir().join(format!("lingo-mpc-baseline-{}", std::process::id()));
+    let out = lingo(&[
+        "mpc",
+        "--task",
+        "touch-apple",
+        "--baseline",
+        "examples/baselines/manipulator_touch_apple.rhai",
+        "--format",
+        "json",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["task"]["success"], true);
+    assert_eq!(v["simulated_s"].as_f64().map(|s| s.round()), Some(3.0));
+    assert!(out_dir.join("trajectory.csv").is_file());
+
+    let reward = lingo(&[
+        "mpc",
+        "--task",
+        "touch-apple",
+        "--baseline",
+        "examples/rewards/manipulator_touch_apple.rhai",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(reward.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&reward.stderr);
+    assert!(
+        err.contains("does not check against manipulator-baseline"),
+        "{err}"
+    );
+    // --baseline needs the task that judges it.
+    let untasked = lingo(&[
+        "mpc",
+        "--robot",
+        "manipulator",
+        "--baseline",
+        "examples/baselines/manipulator_touch_apple.rhai",
+    ]);
+    assert_eq!(untasked.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&out_dir);
+}

@@ -355,3 +355,76 @@ fn a_sweep_asks_a_model_for_programs_repairs_them_runs_and_reports() {
         "{report_text}"
     );
 }
+
+#[test]
+fn the_baseline_arm_runs_the_bundled_primitive_programs_and_a_machine_fixed_one() {
+    let dir = std::env::temp_dir().join(format!("lingo-sweep-{}-baseline", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("baseline.jsonl");
+    // The bundled baseline programs of two manipulator tasks.
+    let run = lingo(&[
+        "sweep",
+        "--baseline",
+        "--tasks",
+        "touch-apple,open-drawer",
+        "--seeds",
+        "2",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let bundled = rows(std::slice::from_ref(&out));
+    assert_eq!(bundled.len(), 4);
+    for ((task, program, _, _), row) in &bundled {
+        assert!(
+            program.starts_with("examples/baselines/manipulator_"),
+            "{program}"
+        );
+        assert_eq!(row["success"], true, "{task}: {}", row["measured"]);
+        assert_eq!(row["checked"]["status"], "first");
+    }
+    // A task without a bundled baseline program, named, is refused.
+    let refused = lingo(&[
+        "sweep",
+        "--baseline",
+        "--tasks",
+        "flip-box",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert!(!refused.status.success());
+    assert!(text(&refused.stderr).contains("no bundled baseline program"));
+    // A Python-habits answer to the baseline prompt runs after its fixes;
+    // a reward program in the baseline arm never checks.
+    let programs = dir.join("programs/touch-apple");
+    std::fs::create_dir_all(&programs).unwrap();
+    std::fs::write(
+        programs.join("a_python.md"),
+        "```python\napple = get_object_position(\"apple\")\nend_effector_to([apple[0], apple[1], apple[2] + 0.02])\n```\n",
+    )
+    .unwrap();
+    std::fs::copy(
+        repo("examples/rewards/manipulator_touch_apple.rhai"),
+        programs.join("b_reward.rhai"),
+    )
+    .unwrap();
+    let out2 = dir.join("answers.jsonl");
+    let run = lingo(&[
+        "sweep",
+        "--baseline",
+        "--programs",
+        &dir.join("programs").display().to_string(),
+        "--seeds",
+        "1",
+        "--out",
+        &out2.display().to_string(),
+    ]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let answers = rows(std::slice::from_ref(&out2));
+    let by_file = |f: &str| answers.iter().find(|(k, _)| k.1.ends_with(f)).unwrap().1;
+    assert_eq!(by_file("a_python.md")["checked"]["status"], "repaired");
+    assert_eq!(by_file("a_python.md")["success"], true);
+    assert_eq!(by_file("b_reward.rhai")["checked"]["status"], "never");
+    let _ = std::fs::remove_dir_all(&dir);
+}

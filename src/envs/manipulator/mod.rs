@@ -77,34 +77,46 @@ pub fn reward_schema() -> Schema {
 }
 
 /// `manipulator-baseline`: the Code-as-Policies primitives L2R compares
-/// against. Each call is a blocking motion command, recorded in order.
+/// against, named as its baseline prompt names them (appendix A.5): an
+/// imperative program whose motions block until done and whose queries
+/// read the scene as it is at that moment. They are host calls, run where
+/// the program makes them by the baseline executor (`lingo::mpc::baseline`):
+/// the palm is moved by inverse kinematics on the arm's position servos,
+/// the hand by its finger servos.
 pub fn baseline_schema() -> Schema {
     let obj = || ValueType::Name("object".into());
     Schema::new("manipulator-baseline", ProgramKind::Reward)
-        .describe("A 7-DoF arm with a five-fingered hand driven by motion primitives, each run to completion before the next.")
+        .describe("A 7-DoF arm with a five-fingered hand driven by motion primitives, each run to completion before the next; queries return the scene's current state.")
         .entity_set("object", &OBJECTS)
         .entity_set("joint", &JOINTS)
         .function(function(
             "end_effector_to",
-            FunctionKind::Setter,
-            vec![param("position", ValueType::Vec(3), "palm target in metres, world frame")],
+            FunctionKind::Host,
+            vec![param("position_obj", ValueType::Vec(3), "palm centre target [x, y, z] in metres, world frame")],
             ValueType::Unit,
-            "Move the palm to a position",
+            "Move the palm centre to a position; returns when it is there (or after 4 s)",
         ))
-        .function(function("end_effector_open", FunctionKind::Setter, vec![], ValueType::Unit, "Open the hand"))
-        .function(function("end_effector_close", FunctionKind::Setter, vec![], ValueType::Unit, "Close the hand"))
+        .function(function("end_effector_open", FunctionKind::Host, vec![], ValueType::Unit, "Open the hand"))
+        .function(function("end_effector_close", FunctionKind::Host, vec![], ValueType::Unit, "Close the hand"))
         .function(function(
             "get_object_position",
             FunctionKind::Host,
-            vec![param("name", obj(), "the object")],
+            vec![param("obj_name", obj(), "the object")],
             ValueType::Vec(3),
-            "The object's current position in metres",
+            "The object's current position [x, y, z] in metres",
         ))
         .function(function(
-            "get_joint_position",
+            "get_normalized_joint_position",
             FunctionKind::Host,
-            vec![param("name", ValueType::Name("joint".into()), "the joint")],
+            vec![param("joint_name", ValueType::Name("joint".into()), "the joint")],
             ValueType::Float,
             "The joint's current opening, 0 closed to 1 open",
+        ))
+        .function(function(
+            "reset",
+            FunctionKind::Host,
+            vec![],
+            ValueType::Unit,
+            "Open the hand and move the palm back to its rest position",
         ))
 }

@@ -78,7 +78,11 @@ pub fn reward_schema() -> Schema {
 }
 
 /// `quadruped-baseline`: the Code-as-Policies primitives L2R compares
-/// against. Each call is a blocking motion command, recorded in order.
+/// against, named as its baseline prompt names them (appendix A.5): the
+/// setters choose a motion, `execute_plan` runs it for a while. They are
+/// host calls, run where the program makes them by the baseline executor
+/// (`lingo::mpc::baseline`): joint targets by the legs' position servos,
+/// walking and heading by the planner with a fixed locomotion reward.
 pub fn baseline_schema() -> Schema {
     let f = ValueType::Float;
     Schema::new(
@@ -86,44 +90,51 @@ pub fn baseline_schema() -> Schema {
         crate::lang::schema::ProgramKind::Reward,
     )
     .describe(
-        "A 12-DoF quadruped driven by motion primitives, each run to completion before the next.",
+        "A 12-DoF quadruped driven by motion primitives: set joint targets or a walking command, then run it with execute_plan.",
     )
     .entity_set("leg", &FEET)
     .function(function(
-        "head_towards",
-        FunctionKind::Setter,
-        vec![param(
-            "direction",
-            f.clone(),
-            "heading in radians: 0 east, π/2 north, π west",
-        )
-        .range(0.0, std::f64::consts::TAU)],
-        ValueType::Unit,
-        "Turn in place to face a heading",
-    ))
-    .function(function(
-        "walk",
-        FunctionKind::Setter,
+        "set_target_joint_angles",
+        FunctionKind::Host,
         vec![
-            param("forward", f.clone(), "forward speed in m/s"),
-            param("sideways", f.clone(), "leftward speed in m/s"),
-            param("turning", f, "yaw rate in rad/s"),
-        ],
-        ValueType::Unit,
-        "Walk with the given velocities for one second",
-    ))
-    .function(function(
-        "set_joint_poses",
-        FunctionKind::Setter,
-        vec![
-            param("leg", ValueType::Name("leg".into()), "which leg"),
+            param("leg_name", ValueType::Name("leg".into()), "which leg"),
             param(
-                "joint_angles",
+                "target_joint_angles",
                 ValueType::Vec(3),
-                "hip abduction, hip and knee angles in radians",
+                "[abduction, hip, knee] in radians. Abduction > 0 swings the leg outward. Hip 0: upper leg parallel to the torso pointing backward; positive rotates it down (0.5π points straight down). Knee 0: lower leg folded onto the upper leg; only positive; 0.5π perpendicular, π straight. Standing: front legs [0, 1, 1.5], back legs [0, 0.75, 1.5]; sitting on the floor: all legs [0, 0, 0]",
             ),
         ],
         ValueType::Unit,
-        "Move one leg's three joints to the given angles",
+        "Hold one leg's three joints at the given angles (takes effect at the next execute_plan)",
+    ))
+    .function(function(
+        "walk",
+        FunctionKind::Host,
+        vec![
+            param("forward_speed", f.clone(), "forward speed in m/s"),
+            param("sideway_speed", f.clone(), "leftward speed in m/s"),
+            param("turning_speed", f.clone(), "yaw rate in rad/s; positive turns right"),
+        ],
+        ValueType::Unit,
+        "Walk with the given velocities (takes effect at the next execute_plan)",
+    ))
+    .function(function(
+        "head_towards",
+        FunctionKind::Host,
+        vec![param(
+            "heading_direction",
+            f.clone(),
+            "heading in radians: 0 east, 0.5π north, π west, 1.5π south",
+        )
+        .range(0.0, std::f64::consts::TAU)],
+        ValueType::Unit,
+        "Turn to face a heading (takes effect at the next execute_plan)",
+    ))
+    .function(function(
+        "execute_plan",
+        FunctionKind::Host,
+        vec![param("plan_duration", f, "seconds to run the motion").default(10.0)],
+        ValueType::Unit,
+        "Send the motion set so far to the robot and run it for the given time",
     ))
 }
