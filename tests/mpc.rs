@@ -311,6 +311,82 @@ fn trajectory(metrics: &[(&str, f64)]) -> lingo::envs::mujoco::Trajectory {
     }
 }
 
+/// A trajectory of one metric sampled every 20 ms, `value(t)`.
+fn series(name: &str, seconds: f64, value: impl Fn(f64) -> f64) -> lingo::envs::mujoco::Trajectory {
+    let n = (seconds / 0.02).round() as usize;
+    lingo::envs::mujoco::Trajectory {
+        metric_names: vec![name.to_string()],
+        term_names: vec![],
+        rows: (1..=n)
+            .map(|k| {
+                let time = k as f64 * 0.02;
+                lingo::envs::mujoco::Row {
+                    time,
+                    plan: 0,
+                    metrics: vec![value(time)],
+                    terms: vec![],
+                    qpos: vec![],
+                }
+            })
+            .collect(),
+    }
+}
+
+#[test]
+fn lifting_the_paw_higher_is_judged_against_the_previous_turn() {
+    let task = tasks::task("lift-paw-higher").unwrap();
+    assert_eq!(task.after, Some("lift-front-right-paw"));
+    // The previous turn is the bundled lift-front-right-paw: 4 s of plans,
+    // played first; the program under test follows.
+    let previous = task.previous_plans().unwrap();
+    let before: f64 = previous.iter().map(|p| p.duration).sum();
+    assert_eq!(before, 4.0);
+    let higher = series("front_right_foot_height", before + 4.0, |t| {
+        if t <= before {
+            0.10
+        } else {
+            0.15
+        }
+    });
+    assert!(task.check(&higher).unwrap().success);
+    // As high as before is not higher, however high that is.
+    let same = series("front_right_foot_height", before + 4.0, |_| 0.2);
+    let v = task.check(&same).unwrap();
+    assert!(!v.success, "{}", v.measured);
+    assert!(
+        v.measured
+            .contains("0.200 m at the end of the previous turn"),
+        "{}",
+        v.measured
+    );
+    // Other tasks play nothing first.
+    assert!(tasks::task("sit-down")
+        .unwrap()
+        .previous_plans()
+        .unwrap()
+        .is_empty());
+}
+
+#[test]
+fn sitting_down_needs_a_flat_torso_and_the_faucet_its_stop() {
+    let sit = tasks::task("sit-down").unwrap();
+    let sitting = |pitch: f64| {
+        let mut t = series("torso_height", 3.0, |t| if t < 1.0 { 0.3 } else { 0.12 });
+        t.metric_names
+            .extend(["roll".to_string(), "pitch".to_string()]);
+        for r in &mut t.rows {
+            r.metrics.extend([0.0, pitch]);
+        }
+        t
+    };
+    assert!(sit.check(&sitting(0.1)).unwrap().success);
+    assert!(!sit.check(&sitting(0.5)).unwrap().success);
+    let faucet = tasks::task("turn-on-faucet").unwrap();
+    let turned = |degrees: f64| series("faucet_fraction", 2.0, move |t| t / 2.0 * degrees / 90.0);
+    assert!(faucet.check(&turned(90.2)).unwrap().success);
+    assert!(!faucet.check(&turned(86.0)).unwrap().success);
+}
+
 #[test]
 fn an_apple_near_a_tipped_bowl_is_not_in_the_bowl() {
     let task = tasks::task("move-apple-to-bowl").unwrap();

@@ -51,11 +51,14 @@ pub(crate) fn find_task(name: &str) -> Result<&'static tasks::Task> {
 
 pub fn list_tasks() -> Result<ExitCode> {
     for t in tasks::all() {
-        let planner = if t.planner.is_empty() {
+        let mut planner = if t.planner.is_empty() {
             String::new()
         } else {
             format!(" (planner: {})", t.planner.replace('\n', ", "))
         };
+        if let Some(after) = t.after {
+            planner.push_str(&format!(" (after: {after})"));
+        }
         println!(
             "{:24} {:12} {}{planner}",
             t.name,
@@ -111,6 +114,21 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         ));
     }
     let mut plans: Vec<Plan> = Vec::new();
+    // A follow-up task plays its previous turn first.
+    if let Some(t) = task.filter(|t| t.after.is_some()) {
+        if a.baseline.is_some() {
+            bail!(
+                "{} follows {}, a reward program's turn, which a baseline run cannot play first",
+                t.name,
+                t.after.unwrap_or_default()
+            );
+        }
+        super::output::note!(
+            "previous turn: the bundled program of {}, before the program under test",
+            t.after.unwrap_or_default()
+        );
+        plans.extend(t.previous_plans()?);
+    }
     let mut baseline = None;
     for (name, text) in &sources {
         let checked = super::checked_source(name, text, &schema)?;

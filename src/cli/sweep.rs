@@ -390,11 +390,20 @@ fn prepare(
             baseline: source_text,
         };
     }
-    let plans = program
+    let own = program
         .and_then(|p| RewardProgram::from_program(p, &schema).ok())
         .and_then(|r| r.run().ok())
         .map(|spec| spec.plans)
         .unwrap_or_default();
+    // A follow-up plays its previous turn first (a bundled program, which
+    // always plans).
+    let plans = match task.previous_plans() {
+        Ok(mut previous) if !own.is_empty() => {
+            previous.extend(own);
+            previous
+        }
+        _ => own,
+    };
     Program {
         task,
         source,

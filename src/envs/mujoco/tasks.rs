@@ -3,6 +3,7 @@
 
 use super::{MujocoError, Trajectory};
 use crate::envs::Robot;
+use crate::runtime::{Plan, RewardProgram};
 
 /// A task: its name, robot, instruction and check.
 pub struct Task {
@@ -21,6 +22,12 @@ pub struct Task {
     /// TOML (empty for none) — as a MuJoCo MPC task declares its own
     /// `agent_horizon`. `lingo mpc --task` applies them before `--planner`.
     pub planner: &'static str,
+    /// L2R's follow-up instructions ("lift the paw higher"): the task whose
+    /// bundled program runs first, in the same run, as the previous turn
+    /// of a chat would; the check compares with where that turn left the
+    /// robot. `lingo mpc --task` and `lingo sweep` play it before the
+    /// program under test.
+    pub after: Option<&'static str>,
     check: fn(&Trajectory) -> Result<Verdict, MujocoError>,
 }
 
@@ -108,6 +115,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_face_sunrise.rhai",
         program: include_str!("../../../examples/rewards/quadruped_face_sunrise.rhai"),
         planner: "",
+        after: None,
         check: |t| face(t, 0.0, "east"),
     },
     Task {
@@ -117,6 +125,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_face_sunset.rhai",
         program: include_str!("../../../examples/rewards/quadruped_face_sunset.rhai"),
         planner: "",
+        after: None,
         check: |t| face(t, std::f64::consts::PI, "west"),
     },
     Task {
@@ -126,13 +135,16 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_sit_down.rhai",
         program: include_str!("../../../examples/rewards/quadruped_sit_down.rhai"),
         planner: "",
+        after: None,
         check: |t| {
+            // L2R's criterion: the body comes down and the torso stays flat.
             let h = mean(&tail(t, "torso_height", 0.5)?);
             let start = col(t, "torso_height")?[0];
             let roll = last(t, "roll")?.abs();
+            let pitch = mean(&tail(t, "pitch", 0.5)?).abs();
             verdict(
-                h < start - 0.08 && roll < 0.3,
-                format!("torso from {start:.2} m to {h:.2} m (needs 0.08 m lower), roll {roll:.2} rad (needs < 0.3)"),
+                h < start - 0.08 && roll < 0.3 && pitch < 0.3,
+                format!("torso from {start:.2} m to {h:.2} m (needs 0.08 m lower), roll {roll:.2} rad and pitch {pitch:.2} rad (each needs < 0.3: flat)"),
             )
         },
     },
@@ -143,6 +155,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_roll_over.rhai",
         program: include_str!("../../../examples/rewards/quadruped_roll_over.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let up = mean(&tail(t, "up_z", 0.5)?);
             verdict(
@@ -160,6 +173,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_spin_fast.rhai",
         program: include_str!("../../../examples/rewards/quadruped_spin_fast.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
             verdict(
@@ -175,6 +189,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_lift_paw.rhai",
         program: include_str!("../../../examples/rewards/quadruped_lift_paw.rhai"),
         planner: "",
+        after: None,
         check: |t| lifted(t, "front_right", 0.08),
     },
     Task {
@@ -184,7 +199,32 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         example: "quadruped_lift_paw_higher.rhai",
         program: include_str!("../../../examples/rewards/quadruped_lift_paw_higher.rhai"),
         planner: "",
-        check: |t| lifted(t, "front_right", 0.16),
+        after: Some("lift-front-right-paw"),
+        // L2R's criterion: higher than before, i.e. than where the previous
+        // turn (lift-front-right-paw) held it, by a clear 3 cm, and lifted
+        // as that task requires.
+        check: |t| {
+            let before_end = previous_seconds("lift-front-right-paw")?;
+            let h = col(t, "front_right_foot_height")?;
+            let window = |from: f64, to: f64| {
+                let v: Vec<f64> = t
+                    .rows
+                    .iter()
+                    .zip(&h)
+                    .filter(|(r, _)| r.time > from + 1e-9 && r.time <= to + 1e-9)
+                    .map(|(_, v)| *v)
+                    .collect();
+                mean(&v)
+            };
+            let end = t.rows.last().map_or(0.0, |r| r.time);
+            let (before, after) = (window(before_end - 1.0, before_end), window(end - 1.0, end));
+            verdict(
+                after > before + 0.03 && after > 0.08,
+                format!(
+                    "front_right foot {after:.3} m up over the last second, {before:.3} m at the end of the previous turn (needs 0.03 m higher, and above 0.08 m)"
+                ),
+            )
+        },
     },
     Task {
         name: "spin-with-lifted-paws",
@@ -196,6 +236,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         // step the robot is simulated with, it spins in 8 of 10 seeds; on
         // a 3 ms step in 5, on the 4 ms default in 7 (BENCHMARKS.md).
         planner: "planning_timestep = 0.002",
+        after: None,
         check: |t| {
             let w = mean(&tail(t, "yaw_rate", 1.0)?).abs();
             let a = mean(&tail(t, "front_left_foot_height", 1.0)?);
@@ -217,6 +258,7 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         // Balancing on two point feet needs to see a fall coming: about
         // three of its 0.25 s time constants, not the default 0.35 s.
         planner: "horizon = 0.8",
+        after: None,
         check: |t| {
             let h = tail(t, "torso_height", 1.0)?;
             let p = tail(t, "pitch", 1.0)?;
@@ -225,6 +267,43 @@ pub const QUADRUPED_TASKS: &[Task] = &[
         },
     },
 ];
+
+/// How long the bundled program of `task` plans for (s): where a
+/// follow-up's previous turn ends.
+fn previous_seconds(task: &str) -> Result<f64, MujocoError> {
+    Ok(self::task(task)
+        .ok_or_else(|| MujocoError::UnknownName {
+            robot: "any",
+            kind: "task",
+            name: task.into(),
+        })?
+        .bundled_plans()?
+        .iter()
+        .map(|p| p.duration)
+        .sum())
+}
+
+impl Task {
+    /// The plans of this task's bundled program.
+    pub fn bundled_plans(&self) -> Result<Vec<Plan>, MujocoError> {
+        let bad = |message: String| MujocoError::BadCall {
+            function: format!("the bundled program of {}", self.name),
+            message,
+        };
+        let program = RewardProgram::compile(self.program, &self.robot.reward_schema())
+            .map_err(|e| bad(e.to_string()))?;
+        Ok(program.run().map_err(|e| bad(e.to_string()))?.plans)
+    }
+
+    /// The plans the previous turn plays before a program for this task
+    /// runs (empty unless the task is a follow-up, [`Task::after`]).
+    pub fn previous_plans(&self) -> Result<Vec<Plan>, MujocoError> {
+        match self.after.and_then(task) {
+            Some(previous) => previous.bundled_plans(),
+            None => Ok(Vec::new()),
+        }
+    }
+}
 
 /// Every task: the quadruped's, then the manipulator's.
 pub fn all() -> impl Iterator<Item = &'static Task> {
@@ -264,6 +343,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         example: "manipulator_touch_apple.rhai",
         program: include_str!("../../../examples/rewards/manipulator_touch_apple.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let touched = col(t, "apple_touched")?.iter().any(|v| *v > 0.5);
             verdict(
@@ -284,6 +364,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         // Holding the apple up takes a grip the hand's default 16
         // candidates find in 7 of 10 seeds; 24 find it in 8.
         planner: "samples = 24",
+        after: None,
         check: |t| {
             let s = held_above(t, &["apple_height"], 0.4)?;
             verdict(
@@ -299,6 +380,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         example: "manipulator_apple_to_bowl.rhai",
         program: include_str!("../../../examples/rewards/manipulator_apple_to_bowl.rhai"),
         planner: "",
+        after: None,
         // L2R's criterion is the distance alone. The bowl must also end
         // upright (within about 25° of vertical): a planner can close the
         // distance by picking the bowl up and tipping it against the apple.
@@ -322,6 +404,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         program: include_str!("../../../examples/rewards/manipulator_box_upright.rhai"),
         // With the hand's default 16 candidates, 7 of 10 seeds; with 24, 9.
         planner: "samples = 24",
+        after: None,
         check: |t| {
             let z = last(t, "box_up_z")?.abs();
             verdict(
@@ -340,6 +423,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         example: "manipulator_flip_box.rhai",
         program: include_str!("../../../examples/rewards/manipulator_flip_box.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let z = last(t, "box_up_z")?;
             verdict(
@@ -355,6 +439,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         example: "manipulator_lift_two.rhai",
         program: include_str!("../../../examples/rewards/manipulator_lift_two.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let s = held_above(t, &["apple_height", "banana_height"], 0.4)?;
             verdict(
@@ -370,15 +455,18 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         example: "manipulator_turn_on_faucet.rhai",
         program: include_str!("../../../examples/rewards/manipulator_turn_on_faucet.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let f = col(t, "faucet_fraction")?
                 .iter()
                 .copied()
                 .fold(0.0, f64::max);
+            // L2R's criterion: turned 90°, the valve's stop (which its
+            // soft limit lets it pass by a degree when pushed).
             verdict(
-                f >= 0.95,
+                f * 90.0 >= 89.5,
                 format!(
-                    "valve turned {:.0}° at most (needs 95% of its 90°, 85.5°)",
+                    "valve turned {:.1}° at most (needs 90°, its stop, within 0.5°)",
                     f * 90.0
                 ),
             )
@@ -391,6 +479,7 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         example: "manipulator_open_drawer_grip.rhai",
         program: include_str!("../../../examples/rewards/manipulator_open_drawer_grip.rhai"),
         planner: "",
+        after: None,
         check: |t| {
             let f = last(t, "drawer_fraction")?;
             verdict(

@@ -104,6 +104,12 @@ pub fn run_baseline(
     settings: &PlannerSettings,
     seed: u64,
 ) -> Result<BaselineRun, MpcError> {
+    if let Some(previous) = task.after {
+        return Err(MpcError::Baseline(format!(
+            "{} follows {previous}, a reward program's turn, which a baseline run cannot play first",
+            task.name
+        )));
+    }
     if !(seconds.is_finite() && seconds > 0.0) {
         return Err(MpcError::Baseline(format!(
             "the episode must last a positive time, not {seconds} s"
