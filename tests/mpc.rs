@@ -78,6 +78,67 @@ fn a_plan_becomes_named_terms_on_top_of_the_defaults() {
 }
 
 #[test]
+fn the_papers_reward_layer_is_metres_without_lingos_extra_terms() {
+    use lingo::envs::mujoco::RewardProfile;
+    let source = r#"reset_reward();
+        set_torso_targets(0.5, 0.0, 0.0, (), [0.0, 0.0], (), 0.0);
+        execute_plan(1);"#;
+    let p = plans(Robot::Quadruped, source);
+    let lingo = Robot::Quadruped.simulation();
+    let paper = Robot::Quadruped.simulation_with(RewardProfile::L2r);
+    assert_eq!(paper.profile(), RewardProfile::L2r);
+    let model = lingo.load().unwrap();
+    let mut data = mujoco_rs::prelude::MjData::new(&model);
+    lingo.reset(&model, &mut data, 0);
+    let terms = |robot: &dyn lingo::envs::mujoco::MujocoRobot| {
+        let r = robot.reward(&model, &p[0]).unwrap();
+        let mut values = Vec::new();
+        r.eval_terms(&data, &mut values);
+        r.terms()
+            .iter()
+            .map(|t| t.name.clone())
+            .zip(values)
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+    let (ours, theirs) = (terms(lingo), terms(paper));
+    for extra in ["balance", "posture", "effort"] {
+        assert!(
+            ours.contains_key(extra) && !theirs.contains_key(extra),
+            "{extra}"
+        );
+    }
+    // The same terms otherwise, lengths in metres rather than decimetres:
+    // the height error weighs a hundredth, the angles the same.
+    let height = ours["torso_height"] / theirs["torso_height"];
+    assert!((height - 100.0).abs() < 1e-6, "{height}");
+    assert_eq!(ours["torso_pitch"], theirs["torso_pitch"]);
+
+    // The manipulator's sim-to-real terms: always in lingo's layer, in the
+    // paper's only when asked for.
+    let m = |profile| Robot::Manipulator.simulation_with(profile);
+    let model = m(RewardProfile::L2r).load().unwrap();
+    let names = |profile, source: &str| -> Vec<String> {
+        let p = plans(Robot::Manipulator, source);
+        m(profile)
+            .reward(&model, &p[0])
+            .unwrap()
+            .terms()
+            .iter()
+            .map(|t| t.name.clone())
+            .collect()
+    };
+    let plain = r#"set_l2_distance_reward("palm", "apple"); execute_plan(2);"#;
+    let asked = r#"set_l2_distance_reward("palm", "apple"); set_sim2real_regularization_reward(); execute_plan(2);"#;
+    assert!(names(RewardProfile::Lingo, plain).contains(&"ee_speed".to_string()));
+    assert_eq!(names(RewardProfile::L2r, plain), ["distance_palm_apple"]);
+    assert!(names(RewardProfile::L2r, asked).contains(&"hand_open_close".to_string()));
+    assert_eq!(
+        names(RewardProfile::Lingo, plain),
+        names(RewardProfile::Lingo, asked)
+    );
+}
+
+#[test]
 fn manipulator_terms_and_a_bad_name() {
     let m = Robot::Manipulator.simulation();
     let model = m.load().unwrap();
@@ -184,6 +245,22 @@ fn manipulator_touches_the_apple_and_turns_the_faucet() {
         r#"reset_reward(); set_l2_distance_reward("palm", "faucet_handle"); execute_plan(1.5);
         set_l2_distance_reward("palm", "faucet_handle"); set_joint_fraction_reward("faucet", 1.0); execute_plan(3);"#,
     );
+}
+
+#[test]
+fn every_task_has_a_single_plan_program_in_the_papers_style() {
+    use lingo::envs::mujoco::RewardProfile;
+    for t in tasks::all() {
+        let plans = t.bundled_plans(RewardProfile::L2r).unwrap();
+        assert_eq!(plans.len(), 1, "{}", t.name);
+        let (path, _) = t.bundled(RewardProfile::L2r);
+        assert!(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join(&path)
+                .is_file(),
+            "{path}"
+        );
+    }
 }
 
 #[test]
@@ -334,11 +411,12 @@ fn series(name: &str, seconds: f64, value: impl Fn(f64) -> f64) -> lingo::envs::
 
 #[test]
 fn lifting_the_paw_higher_is_judged_against_the_previous_turn() {
+    use lingo::envs::mujoco::RewardProfile;
     let task = tasks::task("lift-paw-higher").unwrap();
     assert_eq!(task.after, Some("lift-front-right-paw"));
     // The previous turn is the bundled lift-front-right-paw: 4 s of plans,
     // played first; the program under test follows.
-    let previous = task.previous_plans().unwrap();
+    let previous = task.previous_plans(RewardProfile::Lingo).unwrap();
     let before: f64 = previous.iter().map(|p| p.duration).sum();
     assert_eq!(before, 4.0);
     let higher = series("front_right_foot_height", before + 4.0, |t| {
@@ -362,9 +440,17 @@ fn lifting_the_paw_higher_is_judged_against_the_previous_turn() {
     // Other tasks play nothing first.
     assert!(tasks::task("sit-down")
         .unwrap()
-        .previous_plans()
+        .previous_plans(RewardProfile::Lingo)
         .unwrap()
         .is_empty());
+    // Both layers' previous turns last as long: the check reads where it ends.
+    let paper: f64 = task
+        .previous_plans(RewardProfile::L2r)
+        .unwrap()
+        .iter()
+        .map(|p| p.duration)
+        .sum();
+    assert_eq!(paper, before);
 }
 
 #[test]

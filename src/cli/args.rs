@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use lingo::envs::mujoco::RewardProfile;
 use lingo::envs::Robot;
 
 /// lingo: check, compile and run LLM-written robot controllers and rewards.
@@ -221,6 +222,9 @@ pub enum Command {
         /// Check the trajectory against this task's success criterion.
         #[arg(long)]
         task: Option<String>,
+        /// The reward layer the programs' setter calls build.
+        #[arg(long, value_enum, default_value = "lingo")]
+        profile: ProfileArg,
         /// Planner settings (TOML; any subset of the fields).
         #[arg(long, value_name = "FILE")]
         planner: Option<PathBuf>,
@@ -360,6 +364,10 @@ pub struct SweepArgs {
     /// examples/baselines/ (tasks without one are left out).
     #[arg(long, conflicts_with = "coder_only")]
     pub baseline: bool,
+    /// The reward layer the programs' setter calls build (recorded in each
+    /// line; a unit run under one profile is not done under the other).
+    #[arg(long, value_enum, default_value = "lingo", conflicts_with = "baseline")]
+    pub profile: ProfileArg,
     #[command(flatten)]
     pub llm: LlmArgs,
     /// Seeded runs per program (seeds 0 to N-1).
@@ -776,6 +784,29 @@ impl ValueEnum for RobotArg {
 
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
         Some(clap::builder::PossibleValue::new(self.0.name()))
+    }
+}
+
+/// A reward layer on the command line, named as
+/// [`RewardProfile::name`] names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ProfileArg(pub RewardProfile);
+
+impl ValueEnum for ProfileArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        const VARIANTS: [ProfileArg; 2] = [
+            ProfileArg(RewardProfile::ALL[0]),
+            ProfileArg(RewardProfile::ALL[1]),
+        ];
+        &VARIANTS
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self.0 {
+            RewardProfile::Lingo => "lingo's reward layer: decimetres, balance and posture regularisers, the sim-to-real terms always on",
+            RewardProfile::L2r => "the paper's: its weights in metres, no extra terms, sim-to-real only on set_sim2real_regularization_reward()",
+        };
+        Some(clap::builder::PossibleValue::new(self.0.name()).help(help))
     }
 }
 

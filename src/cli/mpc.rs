@@ -20,6 +20,7 @@ pub struct Args<'a> {
     pub robot: Option<Robot>,
     pub rewards: &'a [std::path::PathBuf],
     pub baseline: Option<&'a Path>,
+    pub profile: lingo::envs::mujoco::RewardProfile,
     pub seconds: Option<f64>,
     pub seed: u64,
     pub task: Option<&'a str>,
@@ -84,7 +85,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         (None, Some(t)) => t.robot,
         (None, None) => bail!("give --robot, or --task (which implies its robot)"),
     };
-    let robot = robot_kind.simulation();
+    let robot = robot_kind.simulation_with(a.profile);
     if let Some(path) = a.video {
         is_mp4(path, a.fps)?;
     }
@@ -104,14 +105,9 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         let Some(t) = task else {
             bail!("give --reward FILE, or --task NAME to run the task's bundled program");
         };
-        super::output::note!(
-            "reward: the task's bundled program, examples/rewards/{}",
-            t.example
-        );
-        sources.push((
-            format!("examples/rewards/{}", t.example),
-            t.program.to_string(),
-        ));
+        let (path, text) = t.bundled(a.profile);
+        super::output::note!("reward: the task's bundled program, {path}");
+        sources.push((path, text.to_string()));
     }
     let mut plans: Vec<Plan> = Vec::new();
     // A follow-up task plays its previous turn first.
@@ -127,7 +123,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             "previous turn: the bundled program of {}, before the program under test",
             t.after.unwrap_or_default()
         );
-        plans.extend(t.previous_plans()?);
+        plans.extend(t.previous_plans(a.profile)?);
     }
     let mut baseline = None;
     for (name, text) in &sources {
@@ -279,6 +275,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         Format::Json => {
             let value = serde_json::json!({
                 "robot": robot.name(),
+                "profile": robot.profile().name(),
                 "programs": sources.iter().map(|(n, _)| n).collect::<Vec<_>>(),
                 "seed": a.seed,
                 "simulated_s": stats.simulated,

@@ -14,6 +14,7 @@ use anyhow::{bail, Context, Result};
 use super::args::{Format, Scheduler, SweepArgs, SweepCommand};
 use super::plot::{draw_time_series, Panel, XAxis};
 use lingo::envs::mujoco::tasks::{self, Task};
+use lingo::envs::mujoco::RewardProfile;
 use lingo::lang::{check_source, fix};
 use lingo::mpc::sweep::{self, Checked, Program, Record, Shard, Store};
 use lingo::mpc::PlannerSettings;
@@ -277,10 +278,10 @@ fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
                 ),
                 None => continue,
             },
-            None => vec![(
-                format!("examples/rewards/{}", task.example),
-                task.program.to_string(),
-            )],
+            None => {
+                let (path, text) = task.bundled(a.profile.0);
+                vec![(path, text.to_string())]
+            }
             Some(dir) => {
                 let dir = dir.join(task.name);
                 if !dir.is_dir() {
@@ -306,7 +307,7 @@ fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
                 .ok()
                 .and_then(|t| serde_json::from_str::<Sample>(&t).ok())
                 .map(|s| s.checked);
-            programs.push(prepare(task, source, &text, known, a.baseline));
+            programs.push(prepare(task, source, &text, known, a.baseline, a.profile.0));
         }
     }
     Ok(programs)
@@ -340,6 +341,7 @@ fn prepare(
     text: &str,
     known: Option<Checked>,
     baseline: bool,
+    profile: RewardProfile,
 ) -> Program {
     let schema = if baseline {
         task.robot.baseline_schema()
@@ -388,6 +390,7 @@ fn prepare(
             },
             plans: Vec::new(),
             baseline: source_text,
+            profile,
         };
     }
     let own = program
@@ -397,7 +400,7 @@ fn prepare(
         .unwrap_or_default();
     // A follow-up plays its previous turn first (a bundled program, which
     // always plans).
-    let plans = match task.previous_plans() {
+    let plans = match task.previous_plans(profile) {
         Ok(mut previous) if !own.is_empty() => {
             previous.extend(own);
             previous
@@ -417,6 +420,7 @@ fn prepare(
         },
         plans,
         baseline: None,
+        profile,
     }
 }
 
@@ -500,6 +504,18 @@ fn report(
     }
     if records.is_empty() {
         return Err(super::Rejected("no results to report".into()).into());
+    }
+    let mut profiles: Vec<&str> = records.iter().map(|r| r.profile.name()).collect();
+    profiles.sort_unstable();
+    profiles.dedup();
+    if profiles.len() > 1 {
+        // One table per reward layer: a program's runs under two layers are
+        // two experiments.
+        return Err(super::Rejected(format!(
+            "the files hold runs under several reward profiles ({}); report each profile's files on their own",
+            profiles.join(", ")
+        ))
+        .into());
     }
     let tasks = sweep::summarise(&records);
     let curve = sweep::pass_rate_curve(&tasks, solved_at);

@@ -122,12 +122,24 @@ impl Robot {
         }
     }
 
-    /// Its simulation.
+    /// Its simulation, with lingo's reward layer.
     #[cfg(feature = "mujoco")]
     pub fn simulation(self) -> &'static dyn mujoco::MujocoRobot {
-        match self {
-            Robot::Quadruped => &quadruped::Quadruped,
-            Robot::Manipulator => &manipulator::Manipulator,
+        self.simulation_with(mujoco::RewardProfile::Lingo)
+    }
+
+    /// Its simulation, with the given reward layer.
+    #[cfg(feature = "mujoco")]
+    pub fn simulation_with(
+        self,
+        profile: mujoco::RewardProfile,
+    ) -> &'static dyn mujoco::MujocoRobot {
+        use mujoco::RewardProfile::{L2r, Lingo};
+        match (self, profile) {
+            (Robot::Quadruped, Lingo) => &quadruped::Quadruped::LINGO,
+            (Robot::Quadruped, L2r) => &quadruped::Quadruped::L2R,
+            (Robot::Manipulator, Lingo) => &manipulator::Manipulator::LINGO,
+            (Robot::Manipulator, L2r) => &manipulator::Manipulator::L2R,
         }
     }
 }

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{baseline, run_programs, MpcError, PlannerSettings};
 use crate::envs::mujoco::tasks::Task;
+use crate::envs::mujoco::RewardProfile;
 use crate::runtime::Plan;
 
 /// How a program got past the checker.
@@ -47,6 +48,8 @@ pub struct Program {
     /// A Code-as-Policies baseline program's checked text: run by
     /// [`baseline::run_baseline`] instead of planned.
     pub baseline: Option<String>,
+    /// The reward layer its plans build.
+    pub profile: RewardProfile,
 }
 
 /// One run of a sweep.
@@ -60,8 +63,8 @@ pub struct Unit<'a> {
 
 /// What identifies a unit across runs: task, program (where it came
 /// from, and its hash: two samples may be the same text, and an edited
-/// file is another program) and seed.
-pub type Key = (String, String, String, u64);
+/// file is another program), seed and reward layer.
+pub type Key = (String, String, String, u64, RewardProfile);
 
 impl Unit<'_> {
     /// The unit's key.
@@ -71,6 +74,7 @@ impl Unit<'_> {
             self.program.source.clone(),
             self.program.hash.clone(),
             self.seed,
+            self.program.profile,
         )
     }
 }
@@ -106,6 +110,10 @@ pub struct Record {
     pub lingo_version: String,
     /// The commit lingo was built from.
     pub commit: String,
+    /// The reward layer the program's plans built (lines written before
+    /// there was a choice are lingo's).
+    #[serde(default)]
+    pub profile: RewardProfile,
 }
 
 impl Record {
@@ -116,6 +124,7 @@ impl Record {
             self.program.clone(),
             self.program_hash.clone(),
             self.seed,
+            self.profile,
         )
     }
 }
@@ -197,6 +206,7 @@ pub fn run_unit(
         wall_s: 0.0,
         lingo_version: env!("CARGO_PKG_VERSION").into(),
         commit: env!("LINGO_COMMIT").into(),
+        profile: p.profile,
     };
     if p.checked == Checked::Never || (p.plans.is_empty() && p.baseline.is_none()) {
         return Ok(Some(record));
@@ -211,7 +221,7 @@ pub fn run_unit(
             (run.trajectory, run.stats)
         }
         None => {
-            let robot = p.task.robot.simulation();
+            let robot = p.task.robot.simulation_with(p.profile);
             run_programs(robot, &p.plans, seconds, settings, unit.seed, progress)?
         }
     };
@@ -450,6 +460,7 @@ mod tests {
             wall_s: 1.0,
             lingo_version: "0".into(),
             commit: "c".into(),
+            profile: RewardProfile::Lingo,
         }
     }
 

@@ -428,3 +428,60 @@ fn the_baseline_arm_runs_the_bundled_primitive_programs_and_a_machine_fixed_one(
     assert_eq!(by_file("b_reward.rhai")["checked"]["status"], "never");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_unit_under_the_papers_reward_layer_is_another_unit_and_reports_apart() {
+    let dir = std::env::temp_dir().join(format!("lingo-sweep-{}-profile", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("runs.jsonl").display().to_string();
+    let run = |profile: &str| {
+        lingo(&[
+            "sweep",
+            "--tasks",
+            "face-sunrise",
+            "--seeds",
+            "1",
+            "--seconds",
+            "0.2",
+            "--profile",
+            profile,
+            "--out",
+            &out,
+        ])
+    };
+    let lingo_run = run("lingo");
+    assert!(lingo_run.status.success(), "{}", text(&lingo_run.stderr));
+    let paper = run("l2r");
+    assert!(paper.status.success(), "{}", text(&paper.stderr));
+    // The second run ran its unit rather than finding it done.
+    assert!(
+        text(&paper.stdout).contains("ran 1 unit(s)"),
+        "{}",
+        text(&paper.stdout)
+    );
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["profile"], "lingo");
+    assert_eq!(
+        lines[0]["program"],
+        "examples/rewards/quadruped_face_sunrise.rhai"
+    );
+    assert_eq!(lines[1]["profile"], "l2r");
+    assert_eq!(
+        lines[1]["program"],
+        "examples/rewards/l2r/face-sunrise.rhai"
+    );
+    let report = lingo(&["sweep", "report", &out]);
+    assert!(!report.status.success());
+    assert!(
+        text(&report.stderr).contains("several reward profiles"),
+        "{}",
+        text(&report.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

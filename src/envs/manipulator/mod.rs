@@ -66,6 +66,13 @@ pub fn reward_schema() -> Schema {
             ValueType::Unit,
             "Reward an object height",
         ))
+        .function(function(
+            "set_sim2real_regularization_reward",
+            FunctionKind::Setter,
+            vec![],
+            ValueType::Unit,
+            "Penalise motion that would not carry over to the real robot: end-effector speed above 0.3 m/s, joint speed above 0.7 rad/s, object speed, the palm off its object when close, the hand open near it or closed far from it. lingo's reward layer has these terms in every plan; the paper's (`--profile l2r`) only in plans that call this",
+        ))
         .function(function("reset_reward", FunctionKind::Reset, vec![], ValueType::Unit, "Restore every reward term to its default"))
         .function(function(
             "execute_plan",

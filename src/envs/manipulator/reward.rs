@@ -1,21 +1,17 @@
 //! The manipulator's reward terms with L2R's semantics and default
 //! weights: object-to-object distance 5, object height 10, orientation 5,
-//! joint fraction 10; and the sim-to-real regulariser that is always on
-//! (end-effector speed above 0.3 m/s, joint speed above 0.7 rad/s, object
-//! speed 0.05, palm-object offset when close 0.1, hand open when far from
-//! its object and closed when near 0.4).
+//! joint fraction 10; and the sim-to-real regulariser, always on in lingo's
+//! reward layer and on request (`set_sim2real_regularization_reward()`) in
+//! the paper's ([`RewardProfile`]): end-effector speed above 0.3 m/s,
+//! joint speed above 0.7 rad/s, object speed 0.05, palm-object offset when
+//! close 0.1, hand open when far from its object and closed when near 0.4.
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
 
 use super::robot::{closure, Ids, ARM, TRAVEL};
 use super::JOINTS;
-use crate::envs::mujoco::{Data, MujocoError, Residual, Reward, Terms};
+use crate::envs::mujoco::{Data, MujocoError, Residual, Reward, RewardProfile, Terms};
 use crate::runtime::{Plan, TermCall};
-
-/// Lengths in decimetres (see the quadruped's terms for why).
-fn dm(metres: f64) -> f64 {
-    10.0 * metres
-}
 
 fn missing(call: &TermCall, param: &str) -> MujocoError {
     MujocoError::BadCall {
@@ -46,7 +42,17 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// The reward of one plan.
-pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
+pub(super) fn build(
+    model: &MjModel,
+    plan: &Plan,
+    profile: RewardProfile,
+) -> Result<Reward, MujocoError> {
+    // Lengths in decimetres in lingo's layer (see the quadruped's terms for
+    // why), in metres in the paper's.
+    let per_metre = profile.per_metre();
+    let dm = move |metres: f64| per_metre * metres;
+    // lingo's layer always regularises; the paper's when asked.
+    let mut sim2real = profile == RewardProfile::Lingo;
     let ids = Ids::of(model)?;
     let palm = ids.site("palm").expect("palm is an object");
     let mut terms: Terms<Residual> = Terms::new();
@@ -127,6 +133,7 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError>
                     Box::new(move |d: &Data| (d.qpos()[adr] / travel - fraction).powi(2)),
                 );
             }
+            "set_sim2real_regularization_reward" => sim2real = true,
             other => {
                 return Err(MujocoError::BadCall {
                     function: other.into(),
@@ -134,6 +141,9 @@ pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError>
                 })
             }
         }
+    }
+    if !sim2real {
+        return Ok(terms.into_reward(|r| r));
     }
     // The sim-to-real regulariser.
     let palm_id = palm;

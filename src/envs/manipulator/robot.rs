@@ -5,13 +5,27 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{JOINTS, OBJECTS};
-use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward};
+use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward, RewardProfile};
 use crate::lang::schema::Schema;
 use crate::runtime::Plan;
 
 /// The bundled arm with its five-fingered hand and scene.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Manipulator;
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Manipulator {
+    /// The reward layer its programs' setter calls build.
+    pub profile: RewardProfile,
+}
+
+impl Manipulator {
+    /// With lingo's reward layer.
+    pub const LINGO: Manipulator = Manipulator {
+        profile: RewardProfile::Lingo,
+    };
+    /// With the paper's reward layer.
+    pub const L2R: Manipulator = Manipulator {
+        profile: RewardProfile::L2r,
+    };
+}
 
 /// The movable objects (free bodies).
 pub(super) const MOVABLE: [&str; 4] = ["apple", "banana", "box", "bowl"];
@@ -168,7 +182,11 @@ impl MujocoRobot for Manipulator {
     }
 
     fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
-        super::reward::build(model, plan)
+        super::reward::build(model, plan, self.profile)
+    }
+
+    fn profile(&self) -> RewardProfile {
+        self.profile
     }
 
     fn metric_names(&self) -> Vec<String> {

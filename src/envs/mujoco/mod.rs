@@ -71,6 +71,49 @@ pub enum MujocoError {
     },
 }
 
+/// Which reward layer a program's setter calls build.
+///
+/// lingo's own (the default) extends Language to Rewards: lengths in
+/// decimetres so that a 10 cm error weighs as much as 1 rad, balance,
+/// posture and effort regularisers on the quadruped, and the manipulator's
+/// sim-to-real regulariser always on. The paper's (`l2r`) is its reward as
+/// published: the same terms and weights in metres, no extra terms, and the
+/// sim-to-real regulariser only when a program calls
+/// `set_sim2real_regularization_reward()`.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum RewardProfile {
+    /// lingo's reward layer.
+    #[default]
+    Lingo,
+    /// The paper's reward layer.
+    L2r,
+}
+
+impl RewardProfile {
+    /// Both, lingo's first.
+    pub const ALL: [RewardProfile; 2] = [RewardProfile::Lingo, RewardProfile::L2r];
+
+    /// Its name, as the CLI and the sweep's records spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            RewardProfile::Lingo => "lingo",
+            RewardProfile::L2r => "l2r",
+        }
+    }
+
+    /// How many residual units a metre is: 10 (decimetres) in lingo's
+    /// layer, 1 in the paper's.
+    pub fn per_metre(self) -> f64 {
+        match self {
+            RewardProfile::Lingo => 10.0,
+            RewardProfile::L2r => 1.0,
+        }
+    }
+}
+
 /// A robot simulated by MuJoCo.
 pub trait MujocoRobot: Sync {
     /// Its name, as the CLI spells it.
@@ -85,6 +128,8 @@ pub trait MujocoRobot: Sync {
     fn initial_controls(&self, model: &MjModel) -> Result<Vec<f64>, MujocoError>;
     /// The reward of one plan: defaults, then the plan's calls in order.
     fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError>;
+    /// The reward layer [`MujocoRobot::reward`] builds.
+    fn profile(&self) -> RewardProfile;
     /// Names of the recorded quantities.
     fn metric_names(&self) -> Vec<String>;
     /// Plot panels: a title and the metrics drawn in it.

@@ -1,7 +1,7 @@
 //! L2R's tasks and their success criteria, as checks over a recorded
 //! trajectory. Each check reports the quantity it measured.
 
-use super::{MujocoError, Trajectory};
+use super::{MujocoError, RewardProfile, Trajectory};
 use crate::envs::Robot;
 use crate::runtime::{Plan, RewardProgram};
 
@@ -277,29 +277,81 @@ fn previous_seconds(task: &str) -> Result<f64, MujocoError> {
             kind: "task",
             name: task.into(),
         })?
-        .bundled_plans()?
+        // Both layers' bundled programs of a previous turn last as long
+        // (a test holds them to it).
+        .bundled_plans(RewardProfile::Lingo)?
         .iter()
         .map(|p| p.duration)
         .sum())
 }
 
+macro_rules! paper {
+    ($task:literal) => {
+        (
+            $task,
+            include_str!(concat!("../../../examples/rewards/l2r/", $task, ".rhai")),
+        )
+    };
+}
+
+/// The bundled programs for the paper's reward layer, in its style (one
+/// plan, the setters its answers use), under `examples/rewards/l2r/`.
+const PAPER_PROGRAMS: &[(&str, &str)] = &[
+    paper!("face-sunrise"),
+    paper!("face-sunset"),
+    paper!("sit-down"),
+    paper!("roll-over"),
+    paper!("spin-fast"),
+    paper!("lift-front-right-paw"),
+    paper!("lift-paw-higher"),
+    paper!("spin-with-lifted-paws"),
+    paper!("stand-on-hind-legs"),
+    paper!("touch-apple"),
+    paper!("lift-apple"),
+    paper!("move-apple-to-bowl"),
+    paper!("place-box-upright"),
+    paper!("flip-box"),
+    paper!("lift-apple-and-banana"),
+    paper!("turn-on-faucet"),
+    paper!("open-drawer"),
+];
+
 impl Task {
-    /// The plans of this task's bundled program.
-    pub fn bundled_plans(&self) -> Result<Vec<Plan>, MujocoError> {
+    /// The bundled program for a reward layer: its path from the
+    /// repository's root and its text. lingo's are multi-phase programs
+    /// written for lingo's layer ([`Task::program`]); the paper's are
+    /// single plans in its style.
+    pub fn bundled(&self, profile: RewardProfile) -> (String, &'static str) {
+        match profile {
+            RewardProfile::Lingo => (format!("examples/rewards/{}", self.example), self.program),
+            RewardProfile::L2r => {
+                let text = PAPER_PROGRAMS
+                    .iter()
+                    .find(|(t, _)| *t == self.name)
+                    .map_or("", |(_, text)| *text);
+                (format!("examples/rewards/l2r/{}.rhai", self.name), text)
+            }
+        }
+    }
+
+    /// The plans of this task's bundled program for a reward layer.
+    pub fn bundled_plans(&self, profile: RewardProfile) -> Result<Vec<Plan>, MujocoError> {
+        let (path, text) = self.bundled(profile);
         let bad = |message: String| MujocoError::BadCall {
-            function: format!("the bundled program of {}", self.name),
+            function: path.clone(),
             message,
         };
-        let program = RewardProgram::compile(self.program, &self.robot.reward_schema())
+        let program = RewardProgram::compile(text, &self.robot.reward_schema())
             .map_err(|e| bad(e.to_string()))?;
         Ok(program.run().map_err(|e| bad(e.to_string()))?.plans)
     }
 
     /// The plans the previous turn plays before a program for this task
-    /// runs (empty unless the task is a follow-up, [`Task::after`]).
-    pub fn previous_plans(&self) -> Result<Vec<Plan>, MujocoError> {
+    /// runs (empty unless the task is a follow-up, [`Task::after`]): the
+    /// previous task's bundled program for the same reward layer.
+    pub fn previous_plans(&self, profile: RewardProfile) -> Result<Vec<Plan>, MujocoError> {
         match self.after.and_then(task) {
-            Some(previous) => previous.bundled_plans(),
+            Some(previous) => previous.bundled_plans(profile),
             None => Ok(Vec::new()),
         }
     }

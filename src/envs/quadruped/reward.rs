@@ -2,14 +2,14 @@
 //! setter call of a plan sets targets (and so enables terms) or, with
 //! `()`, disables them. Default weights follow L2R's table: CoM xy 0.3,
 //! height 1.0, yaw 0.3, pitch 0.6, roll 0.1, forward and sideways velocity
-//! 0.1, yaw speed 0.1, foot x/y 1, foot z 2; plus small balance, effort and
-//! posture regularisers.
+//! 0.1, yaw speed 0.1, foot x/y 1, foot z 2; plus, in lingo's reward layer
+//! ([`RewardProfile`]), small balance, effort and posture regularisers.
 
 use mujoco_rs::prelude::MjModel;
 
 use super::robot::{euler, to_body, torso_frame, yaw_rate, Ids, FOOT_RADIUS, STAND};
 use super::FEET;
-use crate::envs::mujoco::{Data, MujocoError, Residual, Reward, Terms};
+use crate::envs::mujoco::{Data, MujocoError, Residual, Reward, RewardProfile, Terms};
 use crate::runtime::{Plan, TermCall};
 
 /// Nominal foot positions in the torso frame (x, y): under the hips.
@@ -207,15 +207,13 @@ fn sq(x: f64) -> f64 {
     x * x
 }
 
-/// Lengths enter the residuals in decimetres, so that a 10 cm error weighs
-/// as much as a 1 rad or 1 m/s error and L2R's default weights (which it
-/// chose to give terms similar magnitudes) keep that balance here.
-fn dm(metres: f64) -> f64 {
-    10.0 * metres
-}
-
-/// The closure computing one quantity's squared residual.
-fn residual(ids: Ids, q: Quantity) -> Residual {
+/// The closure computing one quantity's squared residual. In lingo's
+/// layer lengths enter in decimetres (`per_metre` 10), so that a 10 cm
+/// error weighs as much as a 1 rad or 1 m/s error and L2R's default
+/// weights (which it chose to give terms similar magnitudes) keep that
+/// balance; in the paper's, in metres.
+fn residual(ids: Ids, q: Quantity, per_metre: f64) -> Residual {
+    let dm = move |metres: f64| per_metre * metres;
     let t = ids.torso;
     let foot_body = move |d: &Data, k: usize| {
         let r = torso_frame(d, t);
@@ -300,11 +298,22 @@ fn residual(ids: Ids, q: Quantity) -> Residual {
 }
 
 /// The reward of one plan.
-pub(super) fn build(model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
+pub(super) fn build(
+    model: &MjModel,
+    plan: &Plan,
+    profile: RewardProfile,
+) -> Result<Reward, MujocoError> {
     let ids = Ids::of(model)?;
     let mut terms = defaults();
+    if profile == RewardProfile::L2r {
+        // The paper's reward has none of lingo's regularisers.
+        for extra in ["balance", "posture", "effort"] {
+            terms.remove(extra);
+        }
+    }
     for call in plan.terms.iter() {
         apply(&mut terms, call)?;
     }
-    Ok(terms.into_reward(|q| residual(ids, q)))
+    let per_metre = profile.per_metre();
+    Ok(terms.into_reward(|q| residual(ids, q, per_metre)))
 }

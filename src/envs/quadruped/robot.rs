@@ -5,13 +5,27 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::FEET;
-use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward};
+use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward, RewardProfile};
 use crate::lang::schema::Schema;
 use crate::runtime::Plan;
 
 /// The bundled 12-DoF quadruped.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Quadruped;
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Quadruped {
+    /// The reward layer its programs' setter calls build.
+    pub profile: RewardProfile,
+}
+
+impl Quadruped {
+    /// With lingo's reward layer.
+    pub const LINGO: Quadruped = Quadruped {
+        profile: RewardProfile::Lingo,
+    };
+    /// With the paper's reward layer.
+    pub const L2R: Quadruped = Quadruped {
+        profile: RewardProfile::L2r,
+    };
+}
 
 /// Joint angles of the standing pose, per leg (abduction, hip, knee), in
 /// actuator order.
@@ -118,7 +132,11 @@ impl MujocoRobot for Quadruped {
     }
 
     fn reward(&self, model: &MjModel, plan: &Plan) -> Result<Reward, MujocoError> {
-        super::reward::build(model, plan)
+        super::reward::build(model, plan, self.profile)
+    }
+
+    fn profile(&self) -> RewardProfile {
+        self.profile
     }
 
     fn metric_names(&self) -> Vec<String> {

@@ -1,0 +1,7 @@
+// Place the box upright, in the paper's style: one plan, the palm at the
+// box and the box turned a quarter turn about x.
+reset_reward();
+set_l2_distance_reward("palm", "box");
+set_obj_orientation_reward("box", PI / 2.0);
+set_sim2real_regularization_reward();
+execute_plan(5);
