@@ -3,5 +3,4 @@
 reset_reward();
 set_l2_distance_reward("palm", "box");
 set_obj_orientation_reward("box", PI);
-set_sim2real_regularization_reward();
 execute_plan(5);

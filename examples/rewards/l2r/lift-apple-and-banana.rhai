@@ -5,5 +5,4 @@ set_l2_distance_reward("palm", "banana");
 set_l2_distance_reward("apple", "banana");
 set_obj_z_position_reward("apple", 0.5);
 set_obj_z_position_reward("banana", 0.5);
-set_sim2real_regularization_reward();
 execute_plan(5.5);

@@ -3,5 +3,4 @@
 reset_reward();
 set_l2_distance_reward("palm", "apple");
 set_obj_z_position_reward("apple", 0.5);
-set_sim2real_regularization_reward();
 execute_plan(6);

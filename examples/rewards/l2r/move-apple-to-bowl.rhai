@@ -3,5 +3,4 @@
 reset_reward();
 set_l2_distance_reward("palm", "apple");
 set_l2_distance_reward("apple", "bowl");
-set_sim2real_regularization_reward();
 execute_plan(11);

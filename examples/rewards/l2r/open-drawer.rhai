@@ -3,5 +3,4 @@
 reset_reward();
 set_l2_distance_reward("palm", "drawer_handle");
 set_joint_fraction_reward("drawer", 1.0);
-set_sim2real_regularization_reward();
 execute_plan(9.5);

@@ -1,5 +1,4 @@
 // Touch the apple, in the paper's style: one plan, the palm to the apple.
 reset_reward();
 set_l2_distance_reward("palm", "apple");
-set_sim2real_regularization_reward();
 execute_plan(3);

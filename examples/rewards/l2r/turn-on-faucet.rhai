@@ -3,5 +3,4 @@
 reset_reward();
 set_l2_distance_reward("palm", "faucet_handle");
 set_joint_fraction_reward("faucet", 1.0);
-set_sim2real_regularization_reward();
 execute_plan(7);
