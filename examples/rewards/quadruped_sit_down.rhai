@@ -1,7 +1,7 @@
-// Sit down: lower the hind quarters onto the ground, front legs straight,
-// the torso pitched up a little and level side to side.
+// Sit down: lower the torso towards the ground, level (L2R's criterion:
+// the body comes down and the torso stays flat), all four feet planted.
 reset_reward();
-set_torso_targets(0.15, deg2rad(15), 0.0, [0.0, 0.0], (), 0.0, ());
+set_torso_targets(0.15, 0.0, 0.0, [0.0, 0.0], (), 0.0, ());
 set_feet_pos_parameters("front_left", 0.0, (), ());
 set_feet_pos_parameters("front_right", 0.0, (), ());
 set_feet_pos_parameters("back_left", 0.0, (), 0.0);
