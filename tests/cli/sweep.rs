@@ -485,3 +485,74 @@ fn a_unit_under_the_papers_reward_layer_is_another_unit_and_reports_apart() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A loopback model answering the Code-as-Policies prompt: sample 1 a valid
+/// primitive program, sample 2 a reward program first (which the checker
+/// rejects against the baseline schema) and the primitive one when shown
+/// the diagnostics.
+fn baseline_model(request: &crate::chat_server::Received, _: usize) -> crate::chat_server::Reply {
+    use crate::chat_server::{completion, ok};
+    let messages = request.body["messages"].as_array().unwrap();
+    let content = |m: &serde_json::Value| m["content"].as_str().unwrap_or("").to_string();
+    let first = content(&messages[0]);
+    assert!(
+        first.contains("Code as Policies") && first.contains("get_object_position"),
+        "not the baseline prompt: {first}"
+    );
+    let last_user = messages
+        .iter()
+        .rev()
+        .find(|m| m["role"] == "user")
+        .map(content)
+        .unwrap_or_default();
+    let valid =
+        std::fs::read_to_string(repo("examples/baselines/manipulator_touch_apple.rhai")).unwrap();
+    let repairing = last_user.starts_with("lingo rejected the program");
+    let answer = match (request.body["seed"].as_u64().unwrap_or(0) % 2, repairing) {
+        (1, _) | (0, true) => format!("```rhai\n{valid}```\n"),
+        _ => "```rhai\nset_l2_distance_reward(\"palm\", \"apple\");\nexecute_plan(2);\n```\n"
+            .to_string(),
+    };
+    ok(completion(&answer))
+}
+
+#[test]
+fn the_baseline_arm_asks_the_model_with_the_baseline_prompt() {
+    let server = crate::chat_server::serve_with(baseline_model);
+    let dir = std::env::temp_dir().join(format!("lingo-sweep-{}-cap-samples", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("cap.jsonl");
+    let run = Command::new(env!("CARGO_BIN_EXE_lingo"))
+        .args([
+            "sweep",
+            "--baseline",
+            "--tasks",
+            "touch-apple",
+            "--samples",
+            "2",
+            "--seeds",
+            "1",
+        ])
+        .args(["--repair-rounds", "1", "--out"])
+        .arg(&out)
+        .env("OPENAI_BASE_URL", &server.url)
+        .env("OPENAI_MODEL", "loopback")
+        .env_remove("OPENAI_API_KEY")
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let all = rows(std::slice::from_ref(&out));
+    let mut status: Vec<String> = all
+        .values()
+        .map(|r| format!("{} {}", r["checked"]["status"], r["success"]))
+        .collect();
+    status.sort();
+    assert_eq!(status, [r#""first" true"#, r#""repaired" true"#]);
+    // One answer each, and one repair.
+    assert_eq!(server.received.lock().unwrap().len(), 3);
+    assert!(dir
+        .join("cap.programs/touch-apple/sample-02.transcript.json")
+        .is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
