@@ -326,6 +326,9 @@ pub enum Command {
         /// moonwalk sessions show them).
         #[arg(long, value_name = "DIR", requires = "simulate")]
         contact_sheets: Option<PathBuf>,
+        /// With --simulate: the reward layer the turns' setter calls build.
+        #[arg(long, value_enum, default_value = "lingo", requires = "simulate")]
+        profile: ProfileArg,
         #[command(flatten)]
         llm: LlmArgs,
     },

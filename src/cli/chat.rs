@@ -26,6 +26,7 @@ pub fn run(
     // `Some` to simulate each turn, with the directory for its contact
     // sheets when asked for.
     simulate: Option<Option<PathBuf>>,
+    profile: lingo::envs::mujoco::RewardProfile,
     llm: &LlmArgs,
 ) -> Result<ExitCode> {
     let robot = robot_arg.reward_robot();
@@ -36,7 +37,7 @@ pub fn run(
         .transpose()?;
     let mut world = model
         .as_ref()
-        .map(|m| World::new(robot_arg.0, m, simulate.clone().flatten()));
+        .map(|m| World::new(robot_arg.0, profile, m, simulate.clone().flatten()));
     let prompts = Prompts::bundled()?;
     let (provider, settings) = provider(llm)?;
     let path = transcript_path
@@ -163,8 +164,13 @@ struct World<'m> {
 }
 
 impl<'m> World<'m> {
-    fn new(kind: Robot, model: &'m MjModel, sheets: Option<PathBuf>) -> Self {
-        let robot = kind.simulation();
+    fn new(
+        kind: Robot,
+        profile: lingo::envs::mujoco::RewardProfile,
+        model: &'m MjModel,
+        sheets: Option<PathBuf>,
+    ) -> Self {
+        let robot = kind.simulation_with(profile);
         let mut data = MjData::new(model);
         robot.reset(model, &mut data, 0);
         World {

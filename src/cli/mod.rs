@@ -217,12 +217,14 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             transcript,
             simulate,
             contact_sheets,
+            profile,
             llm,
         } => chat::run(
             robot,
             coder_only,
             transcript,
             simulate.then_some(contact_sheets),
+            profile.0,
             &llm,
         ),
     }
