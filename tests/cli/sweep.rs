@@ -234,6 +234,24 @@ fn sweep_refuses_what_it_cannot_run() {
     assert_eq!(none.status.code(), Some(2), "{}", text(&none.stderr));
 }
 
+/// What a loopback model reads of a request: every message's text, and
+/// the last user message's.
+fn texts(request: &crate::chat_server::Received) -> (Vec<String>, String) {
+    let messages: Vec<&serde_json::Value> = request.body["messages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .collect();
+    let content = |m: &serde_json::Value| m["content"].as_str().unwrap_or("").to_string();
+    let last_user = messages
+        .iter()
+        .rev()
+        .find(|m| m["role"] == "user")
+        .map(|m| content(m))
+        .unwrap_or_default();
+    (messages.into_iter().map(content).collect(), last_user)
+}
+
 /// The model behind a loopback Chat Completions server: the Motion
 /// Descriptor echoes the instruction; the Reward Coder's answer depends on
 /// the sampling seed — sample 1 writes a valid program, sample 2 one the
@@ -241,21 +259,13 @@ fn sweep_refuses_what_it_cannot_run() {
 /// when shown the diagnostics.
 fn model(request: &crate::chat_server::Received, _: usize) -> crate::chat_server::Reply {
     use crate::chat_server::{completion, ok};
-    let messages = request.body["messages"].as_array().unwrap();
-    let content = |m: &serde_json::Value| m["content"].as_str().unwrap_or("").to_string();
-    let system = content(&messages[0]);
-    let last_user = messages
-        .iter()
-        .rev()
-        .find(|m| m["role"] == "user")
-        .map(content)
-        .unwrap_or_default();
-    if system.starts_with("You describe how") {
+    let (messages, last_user) = texts(request);
+    if messages[0].starts_with("You describe how") {
         return ok(completion(&format!(
             "The robot should do this: {last_user}"
         )));
     }
-    let everything: String = messages.iter().map(content).collect();
+    let everything: String = messages.concat();
     let (valid, broken) = if everything.contains("sunrise") {
         (
             std::fs::read_to_string(repo("examples/rewards/quadruped_face_sunrise.rhai")).unwrap(),
@@ -492,19 +502,12 @@ fn a_unit_under_the_papers_reward_layer_is_another_unit_and_reports_apart() {
 /// the diagnostics.
 fn baseline_model(request: &crate::chat_server::Received, _: usize) -> crate::chat_server::Reply {
     use crate::chat_server::{completion, ok};
-    let messages = request.body["messages"].as_array().unwrap();
-    let content = |m: &serde_json::Value| m["content"].as_str().unwrap_or("").to_string();
-    let first = content(&messages[0]);
+    let (messages, last_user) = texts(request);
+    let first = &messages[0];
     assert!(
         first.contains("Code as Policies") && first.contains("get_object_position"),
         "not the baseline prompt: {first}"
     );
-    let last_user = messages
-        .iter()
-        .rev()
-        .find(|m| m["role"] == "user")
-        .map(content)
-        .unwrap_or_default();
     let valid =
         std::fs::read_to_string(repo("examples/baselines/manipulator_touch_apple.rhai")).unwrap();
     let repairing = last_user.starts_with("lingo rejected the program");
