@@ -133,6 +133,7 @@ pub fn run(what: Generate) -> Result<ExitCode> {
                         .context("--task is required with --schema: describe the task")?,
                     feedback: None,
                     template_env: None,
+                    hints: Vec::new(),
                 },
             };
             req.feedback = feedback.clone();

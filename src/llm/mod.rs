@@ -33,6 +33,7 @@
 //!     task: "Reach the target.".into(),
 //!     feedback: None,
 //!     template_env: None,
+//!     hints: Vec::new(),
 //! };
 //! let out = generate_controller(&mut run, &req).unwrap();
 //! assert!(out.ok);

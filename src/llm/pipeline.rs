@@ -69,6 +69,9 @@ pub struct ControllerRequest {
     pub feedback: Option<String>,
     /// Show another env's bundled controller as a code template.
     pub template_env: Option<String>,
+    /// Hints for the code stage (the env's own from the prompts' task
+    /// table, with [`ControllerRequest::for_env`]).
+    pub hints: Vec<String>,
 }
 
 impl ControllerRequest {
@@ -96,6 +99,7 @@ impl ControllerRequest {
             task: task.map_or_else(|| t.task.clone(), |s| s.trim().to_string()),
             feedback: None,
             template_env: None,
+            hints: t.hints.clone(),
         })
     }
 
@@ -108,6 +112,7 @@ impl ControllerRequest {
             "task": self.task,
             "feedback": self.feedback,
             "template_env": self.template_env,
+            "hints": self.hints,
         })
     }
 }
@@ -170,9 +175,11 @@ pub fn generate_controller(
     )?;
     let mut messages = vec![Message::system(system), Message::user(task)];
     run.ask("phases", 0, &mut messages, None)?;
-    messages.push(Message::user(
-        run.render("controller_code.jinja", json!({}))?,
-    ));
+    let inputs: Vec<&str> = req.schema.inputs.iter().map(|i| i.name.as_str()).collect();
+    messages.push(Message::user(run.render(
+        "controller_code.jinja",
+        json!({ "entry": entry, "inputs": inputs, "hints": req.hints, "primitives": !primitives.is_empty() }),
+    )?));
     let first = run.ask_program("code", &mut messages, &req.schema)?;
     let Some(feedback) = &req.feedback else {
         return Ok(first);

@@ -102,6 +102,10 @@ pub struct ControllerTask {
     pub schema: String,
     /// The default task description.
     pub task: String,
+    /// Hints the code stage gives, as RLingua's prompts give them (the
+    /// task's thresholds and what a grasp needs).
+    #[serde(default)]
+    pub hints: Vec<String>,
 }
 
 /// The example the Reward Coder is shown, and how its prompts name the

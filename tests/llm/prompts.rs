@@ -85,6 +85,7 @@ fn controller_prompt_variants() {
         task: "Move the gripper to the red target and keep the gripper open.".into(),
         feedback: None,
         template_env: Some("PandaReach".into()),
+        hints: Vec::new(),
     };
     let m = messages(&["1. plan"], |run| {
         let _ = generate_controller(run, &req);
