@@ -269,6 +269,16 @@ fn programs(a: &SweepArgs) -> Result<Vec<Program>> {
     let dir = programs_dir(a);
     let mut programs = Vec::new();
     for task in chosen {
+        if let (true, Some(previous)) = (a.baseline, task.after) {
+            if a.tasks.is_empty() {
+                // Every task by default: the follow-ups are not the arm's.
+                continue;
+            }
+            bail!(
+                "{} follows {previous}, a reward program's turn, which the baseline arm cannot play first; leave it out of --tasks",
+                task.name
+            );
+        }
         let sources: Vec<(String, String)> = match &dir {
             None if a.baseline => match lingo::mpc::baseline::bundled(task.name) {
                 Some((path, text)) => vec![(path, text.to_string())],
