@@ -493,3 +493,61 @@ fn td3_runs_on_the_quadruped_under_a_bundled_reward_program() {
     let err = Trainer::new(cfg, &env).unwrap_err();
     assert!(err.to_string().contains("HER"), "{err}");
 }
+
+/// A shield that never lets the fingers open: the finger component of a
+/// proposed action is held at or below zero.
+const NEVER_OPEN: &str = "fn shield(proposed_action) {\n    let a = proposed_action;\n    a[3] = min(a[3], 0.0);\n    a\n}\n";
+
+fn never_open() -> lingo::rl::shield::ControllerShield<lingo::envs::panda::binding::PandaBinding> {
+    let schema = lingo::envs::schema("panda-pick-and-place-shield").unwrap();
+    let program = Controller::compile(NEVER_OPEN, &schema).unwrap();
+    lingo::rl::panda::shield(Task::PickAndPlace, program).unwrap()
+}
+
+#[test]
+fn a_shield_changes_only_the_actions_that_break_its_rule() {
+    use lingo::rl::shield::Shield;
+    let mut env = PandaEnv::new(
+        Task::PickAndPlace,
+        RewardType::Sparse,
+        ControlMode::EndEffector,
+    );
+    let obs = Env::reset(&mut env, 0);
+    let mut shield = never_open();
+    let mut opening = [0.2, -0.1, 0.3, 0.8];
+    assert!(shield.apply(&obs, &mut opening).unwrap());
+    assert_eq!(opening, [0.2, -0.1, 0.3, 0.0]);
+    let mut closing = [0.2, -0.1, 0.3, -0.5];
+    assert!(!shield.apply(&obs, &mut closing).unwrap());
+    assert_eq!(closing, [0.2, -0.1, 0.3, -0.5]);
+}
+
+#[test]
+fn training_with_a_shield_applies_it_to_the_actors_actions_and_counts_them() {
+    let mut env = PandaEnv::new(
+        Task::PickAndPlace,
+        RewardType::Sparse,
+        ControlMode::EndEffector,
+    );
+    let mut cfg = small(Algo::Td3, 300);
+    cfg.learning_starts = 100;
+    cfg.eval_every = 300;
+    cfg.eval_episodes = 1;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut shield = never_open();
+    // Every action the env is given: the shield's.
+    t.run_shielded(&mut env, None, Some(&mut shield), &mut go)
+        .unwrap();
+    let c = t.counters();
+    // Random and noisy actions open the fingers about half the time.
+    assert!(
+        (60..=240).contains(&c.shield_interventions),
+        "{} of 300",
+        c.shield_interventions
+    );
+    assert_eq!(c.shield_errors, 0);
+    // Without the shield, nothing is counted.
+    let mut plain = Trainer::new(small(Algo::Td3, 100), &env).unwrap();
+    plain.run(&mut env, None, &mut go).unwrap();
+    assert_eq!(plain.counters().shield_interventions, 0);
+}

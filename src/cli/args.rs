@@ -510,6 +510,13 @@ pub struct TrainArgs {
     /// The controller RLingua learns from: a lingo program or raw LLM answer.
     #[arg(long, value_name = "FILE")]
     pub controller: Option<PathBuf>,
+    /// An exploration shield: `fn shield(...)` over the task's inputs and
+    /// `proposed_action` (checked against `lingo schema
+    /// panda-TASK-shield`), returning the action to apply; the actor's
+    /// training actions go through it, and metrics.csv counts the ones it
+    /// changed. With --resume, give it again to keep it on.
+    #[arg(long, value_name = "FILE")]
+    pub shield: Option<PathBuf>,
     /// Environment steps.
     #[arg(long, default_value_t = 100_000)]
     pub steps: u64,

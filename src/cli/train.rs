@@ -14,6 +14,7 @@ use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
 use lingo::envs::panda::task::Task;
 use lingo::rl::config::{Algo, TrainConfig};
 use lingo::rl::experiment;
+use lingo::rl::shield::{ControllerShield, Shield};
 use lingo::rl::teacher::{ControllerTeacher, Teacher};
 use lingo::rl::trainer::{evaluate_with, EvalPoint, Event, Stopped};
 use lingo::rl::Trainer;
@@ -22,6 +23,7 @@ use lingo::runtime::Controller;
 use lingo::rl::experiment::CHECKPOINT;
 const META: &str = "run.toml";
 const CONTROLLER_COPY: &str = "controller.rhai";
+const SHIELD_COPY: &str = "shield.rhai";
 
 /// What a run directory says about its env (the trainer holds the rest).
 #[derive(Serialize, Deserialize)]
@@ -177,8 +179,19 @@ fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher<PandaBinding>> {
     Ok(lingo::rl::panda::teacher(task, c)?)
 }
 
+/// Check and compile an exploration shield for `task`.
+fn shield(task: Task, path: &Path) -> Result<ControllerShield<PandaBinding>> {
+    let base = lingo::envs::schema(task.schema_name()).expect("bundled");
+    let schema = base
+        .shield()
+        .expect("the Panda schemas have vector actions");
+    let checked = super::checked_program(path, &schema)?;
+    let program = Controller::from_program(checked.program, &schema)?;
+    Ok(lingo::rl::panda::shield(task, program)?)
+}
+
 /// Flags `--resume` applies; the run's own settings decide the rest.
-const RESUME_APPLIES: [&str; 5] = ["steps", "controller", "threads", "out", "resume"];
+const RESUME_APPLIES: [&str; 6] = ["steps", "controller", "shield", "threads", "out", "resume"];
 
 pub fn train(a: &TrainArgs) -> Result<ExitCode> {
     set_threads(a.knobs.threads)?;
@@ -298,10 +311,16 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
                 .with_context(|| format!("copying {} into the run", f.display()))?;
         }
     }
+    let mut shield = a.shield.as_deref().map(|f| shield(task, f)).transpose()?;
+    if let (false, Some(f)) = (a.resume, &a.shield) {
+        std::fs::copy(f, a.out.join(SHIELD_COPY))
+            .with_context(|| format!("copying {} into the run", f.display()))?;
+    }
     let stopped = run_one(
         &mut trainer,
         &mut env,
         teacher.as_mut().map(|c| c as &mut dyn Teacher),
+        shield.as_mut().map(|s| s as &mut dyn Shield),
         &a.out,
         true,
     )?;
@@ -335,6 +354,12 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
             println!(
                 "{} episodes ended early: the physics diverged",
                 c.env_failures
+            );
+        }
+        if shield.is_some() {
+            println!(
+                "shield: changed {} exploration actions, failed on {}",
+                c.shield_interventions, c.shield_errors
             );
         }
     }
@@ -379,6 +404,7 @@ fn run_one(
     t: &mut Trainer,
     env: &mut PandaEnv,
     teacher: Option<&mut dyn Teacher>,
+    shield: Option<&mut dyn Shield>,
     out: &Path,
     verbose: bool,
 ) -> Result<Stopped> {
@@ -389,7 +415,7 @@ fn run_one(
     let mut failure = None;
     let mut reported_errors = t.counters().controller_errors;
     let mut eval_success = t.history().last().map_or(0.0, |p| p.success);
-    let stopped = t.run(env, teacher, &mut |t, event| {
+    let stopped = t.run_shielded(env, teacher, shield, &mut |t, event| {
         match event {
             Event::Episode => {
                 bar.set_position(t.env_steps());
@@ -447,7 +473,7 @@ fn run_one(
     Ok(stopped)
 }
 
-const COLUMNS: &str = "step,success,mean_return,mean_length,train_success,p_llm,critic_loss,actor_loss,imitation_loss,mean_q,rl_transitions,llm_transitions,controller_steps,controller_errors,env_failures,updates";
+const COLUMNS: &str = "step,success,mean_return,mean_length,train_success,p_llm,critic_loss,actor_loss,imitation_loss,mean_q,rl_transitions,llm_transitions,controller_steps,controller_errors,env_failures,updates,shield_interventions";
 
 fn write_metrics(out: &Path, history: &[EvalPoint]) -> Result<()> {
     let mut text = String::from(COLUMNS);
@@ -455,7 +481,7 @@ fn write_metrics(out: &Path, history: &[EvalPoint]) -> Result<()> {
     for p in history {
         let c = p.counters;
         text.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             p.step,
             p.success,
             p.mean_return,
@@ -471,7 +497,8 @@ fn write_metrics(out: &Path, history: &[EvalPoint]) -> Result<()> {
             c.controller_steps,
             c.controller_errors,
             c.env_failures,
-            c.updates
+            c.updates,
+            c.shield_interventions
         ));
     }
     let path = out.join("metrics.csv");
@@ -644,7 +671,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
                 spec.seed,
                 spec.dir.display()
             );
-            run_one(t, env, teacher, &spec.dir, false)
+            run_one(t, env, teacher, None, &spec.dir, false)
         },
     )?;
     let Some(curves) = curves else {

@@ -44,6 +44,10 @@ pub fn schema_names() -> impl Iterator<Item = &'static str> {
 /// assert!(lingo::envs::schema("nope").is_none());
 /// ```
 pub fn schema(name: &str) -> Option<Schema> {
+    if let Some(base) = name.strip_suffix("-shield") {
+        // A controller schema's exploration shield (`Schema::shield`).
+        return schema(base).and_then(|s| s.shield());
+    }
     SCHEMAS
         .iter()
         .find(|(n, _)| *n == name)

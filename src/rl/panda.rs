@@ -103,6 +103,29 @@ impl Binding for PandaBinding {
         action.copy_from_slice(&a);
         Ok(())
     }
+
+    fn proposed(&self, action: &[f64], out: &mut [f64]) -> Result<(), TeacherError> {
+        let o = crate::envs::panda::binding::from_action(self.task(), action);
+        if o.len() > out.len() {
+            return Err(TeacherError::Width {
+                given: o.len(),
+                wanted: out.len(),
+            });
+        }
+        out.fill(0.0);
+        out[..o.len()].copy_from_slice(&o);
+        Ok(())
+    }
+}
+
+/// A compiled shield (`fn shield(...)` against the task's schema's
+/// [`shield`](crate::lang::schema::Schema::shield)) for `task`.
+pub fn shield(
+    task: Task,
+    program: Controller,
+) -> Result<super::shield::ControllerShield<PandaBinding>, RuntimeError> {
+    let binding = PandaBinding::new(task, &program.inputs())?;
+    super::shield::ControllerShield::new(binding, program)
 }
 
 /// A compiled `panda-*` controller as the teacher of `task`.

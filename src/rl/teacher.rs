@@ -43,6 +43,9 @@ pub trait Binding {
     fn fill(&self, obs: &Observation, inputs: &mut Inputs) -> Result<(), RuntimeError>;
     /// The env action of the controller's output, into `action`.
     fn action(&self, out: &[f64], action: &mut [f64]) -> Result<(), TeacherError>;
+    /// The other way: an env action as a controller's output, into `out`
+    /// (what an exploration shield is shown as `proposed_action`).
+    fn proposed(&self, action: &[f64], out: &mut [f64]) -> Result<(), TeacherError>;
 }
 
 /// A lingo controller as a teacher, through a binding.

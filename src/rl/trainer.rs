@@ -13,6 +13,7 @@ use super::config::{Algo, Mixing, TrainConfig};
 use super::env::{input_of, observation_of, Env, Observation};
 use super::norm::RunningNorm;
 use super::replay::{Batch, GoalReward, ReplayBuffer};
+use super::shield::Shield;
 use super::td3::{Imitation, Td3, UpdateStats};
 use super::teacher::{Teacher, TeacherError};
 use super::RlError;
@@ -38,6 +39,12 @@ pub struct Counters {
     pub env_failures: u64,
     /// Gradient updates.
     pub updates: u64,
+    /// Exploration actions an exploration shield changed.
+    #[serde(default)]
+    pub shield_interventions: u64,
+    /// Steps where the shield failed and the proposed action was applied.
+    #[serde(default)]
+    pub shield_errors: u64,
 }
 
 /// One evaluation, with what training looked like at that point.
@@ -356,7 +363,21 @@ impl Trainer {
     pub fn run<'t, E: Env>(
         &mut self,
         env: &mut E,
+        teacher: Option<&mut (dyn Teacher + 't)>,
+        on: &mut dyn FnMut(&Trainer, Event) -> ControlFlow<()>,
+    ) -> Result<Stopped, RlError> {
+        self.run_shielded(env, teacher, None, on)
+    }
+
+    /// [`Trainer::run`], with an exploration shield applied to every
+    /// action the actor takes in training (not to the controller's, and
+    /// not in evaluations); [`Counters::shield_interventions`] counts the
+    /// actions it changed. Transitions are stored with the action applied.
+    pub fn run_shielded<'t, 's, E: Env>(
+        &mut self,
+        env: &mut E,
         mut teacher: Option<&mut (dyn Teacher + 't)>,
+        mut shield: Option<&mut (dyn Shield + 's)>,
         on: &mut dyn FnMut(&Trainer, Event) -> ControlFlow<()>,
     ) -> Result<Stopped, RlError> {
         if env.name() != self.env_name || env.input_dim() != self.agent.obs_dim() {
@@ -396,7 +417,12 @@ impl Trainer {
             if done {
                 return Ok(Stopped::Finished);
             }
-            self.episode(env, teacher.as_deref_mut(), Rollout::Train)?;
+            self.episode(
+                env,
+                teacher.as_deref_mut(),
+                shield.as_deref_mut(),
+                Rollout::Train,
+            )?;
             if on(self, Event::Episode).is_break() {
                 return Ok(Stopped::Interrupted);
             }
@@ -407,10 +433,11 @@ impl Trainer {
     /// ([`Self::who_acts`], [`Self::act`]), where the transition goes
     /// ([`Self::store`]) and whether the networks update
     /// ([`Self::update`]); then the episode's outcome ([`Self::finish`]).
-    fn episode<'t, E: Env>(
+    fn episode<'t, 's, E: Env>(
         &mut self,
         env: &mut E,
         mut teacher: Option<&mut (dyn Teacher + 't)>,
+        mut shield: Option<&mut (dyn Shield + 's)>,
         mode: Rollout,
     ) -> Result<(), RlError> {
         let seed = episode_seed(self.cfg.seed, self.episodes);
@@ -432,6 +459,16 @@ impl Trainer {
                 n.update(&s.x);
             }
             let from_teacher = self.act(&obs, &mut s, teacher.as_deref_mut(), mode, use_teacher);
+            if let (false, Some(shield)) = (from_teacher, shield.as_deref_mut()) {
+                match shield.apply(&obs, &mut s.action) {
+                    Ok(changed) => self.counters.shield_interventions += u64::from(changed),
+                    Err(e) => {
+                        self.counters.shield_errors += 1;
+                        self.last_controller_error =
+                            Some(format!("step {}: shield: {e}", self.env_steps));
+                    }
+                }
+            }
             let step = match env.step(&s.action) {
                 Ok(step) => step,
                 Err(_) => {

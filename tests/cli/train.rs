@@ -318,3 +318,78 @@ fn resume_needs_only_the_run_and_says_which_flags_it_ignores() {
     assert_eq!(err.matches("No such file").count(), 1, "said once: {err}");
     let _ = std::fs::remove_file(&overlay);
 }
+
+#[test]
+fn train_takes_an_exploration_shield_and_refuses_one_that_does_not_check() {
+    let dir = run_dir("shield");
+    std::fs::create_dir_all(&dir).unwrap();
+    let shield = dir.join("never_open.rhai");
+    std::fs::write(
+        &shield,
+        "// Keep the fingers from opening.\nfn shield(proposed_action) {\n    let a = proposed_action;\n    a[3] = min(a[3], 0.0);\n    a\n}\n",
+    )
+    .unwrap();
+    let out = dir.join("run").display().to_string();
+    let shield_arg = shield.display().to_string();
+    let mut args = vec![
+        "train",
+        "--env",
+        "PandaPickAndPlace",
+        "--algo",
+        "td3",
+        "--steps",
+        "120",
+        "--shield",
+        &shield_arg,
+        "--out",
+        &out,
+    ];
+    args.extend(SMALL);
+    let run = lingo(&args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let changed: u64 = stdout
+        .split("shield: changed ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(changed > 10, "{stdout}");
+    let run_dir = dir.join("run");
+    assert!(run_dir.join("shield.rhai").is_file());
+    let header = std::fs::read_to_string(run_dir.join("metrics.csv")).unwrap();
+    assert!(header
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",shield_interventions"));
+
+    // A controller is not a shield: it does not take proposed_action or
+    // define `shield`.
+    let wrong = example("pick_and_place.rhai");
+    let out2 = dir.join("run2").display().to_string();
+    let bad = lingo(&[
+        "train",
+        "--env",
+        "PandaPickAndPlace",
+        "--algo",
+        "td3",
+        "--steps",
+        "10",
+        "--shield",
+        &wrong,
+        "--out",
+        &out2,
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("panda-pick-and-place-shield"),
+        "{}",
+        String::from_utf8_lossy(&bad.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -227,6 +227,24 @@ pub fn to_action(task: Task, out: &[f64]) -> Vec<f64> {
     a
 }
 
+/// A normalised env action as a `panda-*` controller's output (metres
+/// per step, and the finger change when the fingers are free): the
+/// inverse of [`to_action`] within the action's range.
+///
+/// ```
+/// use lingo::envs::panda::{binding::{from_action, to_action}, task::Task};
+/// let a = [1.0, -0.5, 0.25, 0.5];
+/// assert_eq!(to_action(Task::PickAndPlace, &from_action(Task::PickAndPlace, &a)), a);
+/// assert_eq!(from_action(Task::Push, &[1.0, 0.0, 0.0]), vec![0.05, 0.0, 0.0]);
+/// ```
+pub fn from_action(task: Task, action: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = action.iter().take(3).map(|a| a * EE_STEP).collect();
+    if task.gripper_free() {
+        out.push(action.get(3).copied().unwrap_or(0.0) * FINGER_STEP);
+    }
+    out
+}
+
 /// How an episode driven by a controller ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Episode {

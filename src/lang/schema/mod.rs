@@ -391,6 +391,51 @@ impl Schema {
         matches!(self.kind, ProgramKind::Controller { .. })
     }
 
+    /// The exploration shield's schema of a controller schema with a
+    /// vector output (RLingua's proposed remedy for exploration that
+    /// breaks a task): the same inputs and one more, `proposed_action`,
+    /// the action the learner is about to take in the controller's output
+    /// units; the entry `fn shield(...)` returns the action to apply.
+    /// `None` for a reward schema or a scalar output.
+    ///
+    /// ```
+    /// let s = lingo::envs::schema("panda-pick-and-place").unwrap().shield().unwrap();
+    /// assert_eq!(s.name, "panda-pick-and-place-shield");
+    /// let keep_closed = "fn shield(gripper_finger_distance, proposed_action) {\n\
+    ///     let a = proposed_action;\n\
+    ///     if gripper_finger_distance < 0.045 { a[3] = min(a[3], 0.0); }\n\
+    ///     a\n}";
+    /// assert!(lingo::lang::check_source(keep_closed, &s).program.is_some());
+    /// ```
+    pub fn shield(&self) -> Option<Schema> {
+        let ProgramKind::Controller {
+            output, output_doc, ..
+        } = &self.kind
+        else {
+            return None;
+        };
+        if !matches!(output, ValueType::Vec(_)) {
+            return None;
+        }
+        let mut s = self.clone();
+        s.name = format!("{}-shield", self.name);
+        s.description = format!(
+            "{} An exploration shield: called with the action the learner proposes, it returns the action to apply (the proposed one, or a safer one), so that exploration cannot break the task (e.g. keep the gripper closed while an object is held away from its target).",
+            self.description
+        );
+        s.kind = ProgramKind::Controller {
+            entry: "shield".into(),
+            output: output.clone(),
+            output_doc: format!("the action to apply, in the same form: {output_doc}"),
+        };
+        s.inputs.push(Input {
+            name: "proposed_action".into(),
+            ty: output.clone(),
+            doc: format!("the action the learner proposes, in the controller's form: {output_doc}"),
+        });
+        Some(s)
+    }
+
     /// The API listing in Markdown: what prompts show a model.
     pub fn to_markdown(&self) -> String {
         markdown::render(self)

@@ -29,7 +29,7 @@ impl Trainer {
             return Ok(());
         }
         for _ in 0..r.warm_start_episodes {
-            self.episode(env, teacher.as_deref_mut(), Rollout::Demonstrate)?;
+            self.episode(env, teacher.as_deref_mut(), None, Rollout::Demonstrate)?;
         }
         if self.llm.is_empty() {
             return Ok(());
@@ -39,7 +39,7 @@ impl Trainer {
             self.clone_actor(r.warm_start_updates)?;
             for _ in 0..r.dagger_rounds {
                 for _ in 0..r.warm_start_episodes.div_ceil(4) {
-                    self.episode(env, teacher.as_deref_mut(), Rollout::Dagger)?;
+                    self.episode(env, teacher.as_deref_mut(), None, Rollout::Dagger)?;
                 }
                 self.clone_actor(r.warm_start_updates.div_ceil(4))?;
             }
