@@ -18,7 +18,9 @@ use super::reward::{spec_from_calls, RewardSpec};
 use super::{Inputs, RuntimeError};
 use crate::lang::builtins::{self, UnaryFn};
 use crate::lang::compile::ArgValue;
-use crate::lang::schema::{FunctionKind, HostArg, ProgramKind, Schema, ValueType};
+use crate::lang::schema::{
+    DefaultValue, FunctionKind, HostArg, Param, ProgramKind, Schema, ValueType,
+};
 
 /// How long one reference evaluation may run.
 pub const DEADLINE: Duration = Duration::from_secs(1);
@@ -343,6 +345,17 @@ enum OwnedArg {
 }
 
 /// Convert a recorded setter argument to the form the compiler records.
+/// The recorded value of an omitted setter argument.
+fn default_arg(p: &Param) -> ArgValue {
+    match p.default_value() {
+        Some(DefaultValue::Int(i)) => ArgValue::Int(i),
+        Some(DefaultValue::Bool(b)) => ArgValue::Bool(b),
+        Some(DefaultValue::Vec(v)) => ArgValue::Vec(v),
+        Some(DefaultValue::Float(x)) => ArgValue::Float(x),
+        None => ArgValue::Float(0.0),
+    }
+}
+
 fn arg_value(d: &Dynamic, ty: &ValueType) -> ArgValue {
     if d.is_unit() {
         return ArgValue::Unset;
@@ -386,11 +399,22 @@ fn engine(schema: &Schema, calls: Recorder) -> (Engine, Rc<Cell<Instant>>) {
                         continue;
                     };
                     engine.register_raw_fn(decl.name.clone(), types, move |_, args| -> Res {
-                        let owned = args
+                        let mut owned = args
                             .iter()
                             .zip(&decl.params)
                             .map(|(a, p)| host_value(a, &p.ty))
                             .collect::<Result<Vec<_>, _>>()?;
+                        // Omitted trailing arguments take their defaults, as
+                        // the checker fills them in for the compiled path.
+                        for p in &decl.params[owned.len()..] {
+                            owned.push(match p.default_value() {
+                                Some(DefaultValue::Int(i)) => OwnedArg::Int(i),
+                                Some(DefaultValue::Bool(b)) => OwnedArg::Bool(b),
+                                Some(DefaultValue::Vec(v)) => OwnedArg::Vec(v),
+                                Some(DefaultValue::Float(x)) => OwnedArg::Float(x),
+                                None => OwnedArg::Float(0.0),
+                            });
+                        }
                         let borrowed: Vec<HostArg> = owned
                             .iter()
                             .map(|o| match o {
@@ -425,7 +449,7 @@ fn engine(schema: &Schema, calls: Recorder) -> (Engine, Rc<Cell<Instant>>) {
                             .map(|(a, p)| arg_value(a, &p.ty))
                             .collect();
                         for p in &decl.params[values.len()..] {
-                            values.push(ArgValue::Float(p.default.unwrap_or(0.0)));
+                            values.push(default_arg(p));
                         }
                         calls.borrow_mut().push((index, values));
                         Ok(Dynamic::UNIT)

@@ -375,9 +375,18 @@ fn schemas_that_the_compiler_could_not_honour_are_refused() {
     let toml = format!("name = \"w\"\nkind = \"controller\"\noutput = \"float\"\n[[functions]]\nname = \"wide\"\nkind = \"host\"\nreturns = \"float\"\nparams = [{wide}]\n");
     let e = lingo::lang::schema::Schema::from_toml(&toml).unwrap_err();
     assert!(e.to_string().contains("at most 16"), "{e}");
-    let vec_default = "name = \"w\"\nkind = \"controller\"\noutput = \"float\"\n[[functions]]\nname = \"f\"\nkind = \"host\"\nreturns = \"float\"\nparams = [{ name = \"v\", type = \"vec3\", default = 1.0 }]\n";
-    let e = lingo::lang::schema::Schema::from_toml(vec_default).unwrap_err();
-    assert!(e.to_string().contains("take a default"), "{e}");
+    // A default must be a value of its parameter's type: a bool's 0 or 1,
+    // a vector's one finite number; a quaternion takes none.
+    let with_default = |ty: &str, d: &str| {
+        format!("name = \"w\"\nkind = \"controller\"\noutput = \"float\"\n[[functions]]\nname = \"f\"\nkind = \"host\"\nreturns = \"float\"\nparams = [{{ name = \"v\", type = \"{ty}\", default = {d} }}]\n")
+    };
+    for (ty, d) in [("quat", "1.0"), ("bool", "0.5"), ("vec3", "nan")] {
+        let e = lingo::lang::schema::Schema::from_toml(&with_default(ty, d)).unwrap_err();
+        assert!(e.to_string().contains("take a default"), "{ty} = {d}: {e}");
+    }
+    for (ty, d) in [("bool", "1.0"), ("vec3", "1.0")] {
+        lingo::lang::schema::Schema::from_toml(&with_default(ty, d)).unwrap();
+    }
     let budget = "name = \"w\"\nkind = \"controller\"\noutput = \"float\"\nmax_operations = 18446744073709551615\n";
     assert!(lingo::lang::schema::Schema::from_toml(budget).is_err());
 }

@@ -38,7 +38,8 @@ fn schema_errors_say_what_is_wrong() {
 fn unbound_host_functions_are_reported_at_compile_time() {
     let text = lingo::envs::schema("rlbench-pose").unwrap().to_toml();
     let schema = Schema::from_toml(&text).unwrap();
-    let src = "fn controller(gripper_pose, target_pose) { get_action(gripper_pose, target_pose, true, 0.05, [0.0, 0.0, 1.0]) }";
+    let src =
+        "fn controller(gripper_pose, target_pose) { get_action(gripper_pose, target_pose, true) }";
     assert!(lingo::lang::check_source(src, &schema).is_ok());
     let err = lingo::runtime::Controller::compile(src, &schema).unwrap_err();
     assert!(

@@ -92,7 +92,7 @@ fn controller_prompt_variants() {
     });
     let text = m.join("\n");
     assert!(text.contains(
-        "- `get_action(current_pose, target_pose, gripper_open, action_limit, euler_mask)"
+        "- `get_action(current_pose, target_pose, gripper_open, action_limit, symmetric_z, euler_mask)"
     ));
     insta::assert_snapshot!("controller_primitives__rlbench", text);
 

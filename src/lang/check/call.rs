@@ -8,7 +8,7 @@ use super::{error_expr, nearest, Checker, FnCx};
 use crate::lang::builtins::{self, Builtin, UnaryFn, ALIASES, BUILTINS};
 use crate::lang::diagnostic::{Code, Diagnostic};
 use crate::lang::ir::{BinOp, Expr, TExpr};
-use crate::lang::schema::{FunctionDecl, FunctionKind, ValueType};
+use crate::lang::schema::{DefaultValue, FunctionDecl, FunctionKind, ValueType};
 use crate::lang::source::Span;
 use crate::lang::types::{Ty, MAX_VECTOR_DIM};
 
@@ -509,21 +509,19 @@ impl<'a> Checker<'a> {
                 raw_iter.next().map(Arg::Raw)
             };
             let value = match arg {
-                // `Schema::validate` admits defaults only on numbers.
+                // `Schema::validate` admits defaults only on numbers,
+                // bools and vectors; arity was checked above.
                 None => {
-                    let d = param.default.unwrap_or(0.0);
-                    if param.ty == ValueType::Int {
-                        TExpr {
-                            kind: Expr::Int(d as i64),
-                            ty: Ty::Int,
-                            span,
+                    let lit = |kind, ty| TExpr { kind, ty, span };
+                    match param.default_value().unwrap_or(DefaultValue::Float(0.0)) {
+                        DefaultValue::Int(i) => lit(Expr::Int(i), Ty::Int),
+                        DefaultValue::Bool(b) => lit(Expr::Bool(b), Ty::Bool),
+                        DefaultValue::Vec(v) => {
+                            let n = v.len() as u16;
+                            let items = v.into_iter().map(|x| lit(Expr::Float(x), Ty::Float));
+                            lit(Expr::VecLit(items.collect()), Ty::Vec(n))
                         }
-                    } else {
-                        TExpr {
-                            kind: Expr::Float(d),
-                            ty: Ty::Float,
-                            span,
-                        }
+                        DefaultValue::Float(x) => lit(Expr::Float(x), Ty::Float),
                     }
                 }
                 Some(arg) => match self.schema_arg(cx, &decl, param, arg) {

@@ -69,8 +69,8 @@ fn render_into(schema: &Schema, out: &mut String) -> std::fmt::Result {
                     if p.optional {
                         s.push_str(" | ()");
                     }
-                    if let Some(d) = p.default {
-                        let _ = write!(s, " = {}", fmt_num(d));
+                    if let Some(d) = p.default_value() {
+                        let _ = write!(s, " = {d}");
                     }
                     s
                 })
@@ -139,7 +139,8 @@ fn render_into(schema: &Schema, out: &mut String) -> std::fmt::Result {
     )
 }
 
-fn fmt_num(x: f64) -> String {
+/// A number as a program writes it: `2.0`, `0.05`.
+pub(super) fn fmt_num(x: f64) -> String {
     if x.fract() == 0.0 && x.abs() < 1e15 {
         format!("{x:.1}")
     } else {

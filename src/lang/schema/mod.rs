@@ -133,7 +133,9 @@ pub struct Param {
     /// Whether `()` ("not set") is accepted.
     pub optional: bool,
     /// Value when a trailing argument is omitted; parameters with a default
-    /// may be left out from the end.
+    /// may be left out from the end. A `bool`'s default is 1 (`true`) or 0
+    /// (`false`); a vector's is one number for every component, as
+    /// RLingua's `euler_mask = [1, 1, 1]` (see [`Param::default_value`]).
     pub default: Option<f64>,
     /// Documented range, warned about when a constant falls outside.
     pub range: Option<(f64, f64)>,
@@ -467,10 +469,58 @@ impl Param {
         self
     }
 
+    /// The value an omitted argument takes, in this parameter's type.
+    ///
+    /// ```
+    /// use lingo::lang::schema::{param, DefaultValue, ValueType};
+    /// let mask = param("euler_mask", ValueType::Vec(3), "").default(1.0);
+    /// assert_eq!(mask.default_value(), Some(DefaultValue::Vec(vec![1.0; 3])));
+    /// let flag = param("symmetric_z", ValueType::Bool, "").default(1.0);
+    /// assert_eq!(flag.default_value(), Some(DefaultValue::Bool(true)));
+    /// ```
+    pub fn default_value(&self) -> Option<DefaultValue> {
+        let d = self.default?;
+        Some(match self.ty {
+            ValueType::Int => DefaultValue::Int(d as i64),
+            ValueType::Bool => DefaultValue::Bool(d != 0.0),
+            ValueType::Vec(n) => DefaultValue::Vec(vec![d; n as usize]),
+            _ => DefaultValue::Float(d),
+        })
+    }
+
     /// The documented range.
     pub fn range(mut self, lo: f64, hi: f64) -> Self {
         self.range = Some((lo, hi));
         self
+    }
+}
+
+/// An omitted argument's value ([`Param::default_value`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DefaultValue {
+    /// A `float`.
+    Float(f64),
+    /// An `int`.
+    Int(i64),
+    /// A `bool`.
+    Bool(bool),
+    /// A vector, every component the same.
+    Vec(Vec<f64>),
+}
+
+impl std::fmt::Display for DefaultValue {
+    /// As a program would write it: `0.05`, `2`, `true`, `[1.0, 1.0, 1.0]`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let num = markdown::fmt_num;
+        match self {
+            DefaultValue::Float(x) => write!(f, "{}", num(*x)),
+            DefaultValue::Int(i) => write!(f, "{i}"),
+            DefaultValue::Bool(b) => write!(f, "{b}"),
+            DefaultValue::Vec(v) => {
+                let parts: Vec<String> = v.iter().map(|x| num(*x)).collect();
+                write!(f, "[{}]", parts.join(", "))
+            }
+        }
     }
 }
 

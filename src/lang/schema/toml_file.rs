@@ -53,8 +53,8 @@ pub enum SchemaError {
         /// Kind as written.
         kind: String,
     },
-    /// A default on a parameter that is not a number.
-    #[error("parameter `{param}` of `{function}` is `{ty}`; only `float` and `int` parameters take a default (an `int` one a whole number)")]
+    /// A default a parameter's type cannot take.
+    #[error("parameter `{param}` of `{function}` is `{ty}`; only `float`, `int` (a whole number), `bool` (1 or 0) and vector (one finite number for every component) parameters take a default")]
     BadDefault {
         /// Function.
         function: String,
@@ -329,6 +329,8 @@ impl Schema {
                     ValueType::Int => p
                         .default
                         .is_none_or(|d| d.fract() == 0.0 && d.abs() < 9.0e15),
+                    ValueType::Bool => p.default.is_none_or(|d| d == 0.0 || d == 1.0),
+                    ValueType::Vec(_) => p.default.is_none_or(f64::is_finite),
                     _ => p.default.is_none(),
                 };
                 if !number {
