@@ -177,7 +177,7 @@ impl<'m> World<'m> {
             robot,
             model,
             data,
-            settings: PlannerSettings::for_robot(kind),
+            settings: PlannerSettings::for_profile(kind, profile),
             turn: 0,
             sheets,
         }

@@ -142,15 +142,27 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         }
         plans.extend(spec.plans);
     }
+    if let Some((_, _, overlay)) = lingo::mpc::PROFILE_OVERLAYS
+        .iter()
+        .find(|(r, p, _)| *r == robot_kind && *p == a.profile)
+    {
+        super::output::note!(
+            "planner: the {} layer's settings ({})",
+            a.profile.name(),
+            overlay.replace('\n', ", ")
+        );
+    }
     let mut settings = match task {
-        Some(t) if !t.planner.is_empty() => {
-            super::output::note!(
-                "planner: the task's settings ({})",
-                t.planner.replace('\n', ", ")
-            );
-            PlannerSettings::for_task(t)?
+        Some(t) => {
+            if !t.planner.is_empty() {
+                super::output::note!(
+                    "planner: the task's settings ({})",
+                    t.planner.replace('\n', ", ")
+                );
+            }
+            PlannerSettings::for_task_with(t, a.profile)?
         }
-        _ => PlannerSettings::for_robot(robot_kind),
+        None => PlannerSettings::for_profile(robot_kind, a.profile),
     };
     if let Some(p) = a.planner {
         let text =

@@ -109,13 +109,14 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
         a.out.display(),
         todo.len()
     );
-    let mut settings: HashMap<&str, PlannerSettings> = HashMap::new();
+    let mut settings: HashMap<(&str, RewardProfile), PlannerSettings> = HashMap::new();
     super::interrupt::install();
     let (mut ran, mut succeeded) = (0, 0);
     for (i, unit) in todo.iter().enumerate() {
         let task = unit.program.task;
-        if !settings.contains_key(task.name) {
-            settings.insert(task.name, settings_for(task)?);
+        let key = (task.name, unit.program.profile);
+        if !settings.contains_key(&key) {
+            settings.insert(key, PlannerSettings::for_task_with(task, key.1)?);
         }
         let stop = |_: f64| {
             if super::interrupt::requested() {
@@ -124,7 +125,7 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
                 ControlFlow::Continue(())
             }
         };
-        let Some(record) = sweep::run_unit(unit, &settings[task.name], a.seconds, stop)? else {
+        let Some(record) = sweep::run_unit(unit, &settings[&key], a.seconds, stop)? else {
             super::output::note!(
                 "interrupted; {ran} unit(s) recorded in {}, run the same command to resume",
                 a.out.display()
@@ -157,14 +158,6 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
         mine.len()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-fn settings_for(task: &'static Task) -> Result<PlannerSettings> {
-    Ok(if task.planner.is_empty() {
-        PlannerSettings::for_robot(task.robot)
-    } else {
-        PlannerSettings::for_task(task)?
-    })
 }
 
 /// The tasks named (all by default), in the order given.

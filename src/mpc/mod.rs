@@ -39,7 +39,9 @@ pub mod sweep;
 pub mod video;
 mod workers;
 
-pub use planner::{planner, planning_model, Cone, Method, Planner, PlannerSettings, Policy};
+pub use planner::{
+    planner, planning_model, Cone, Method, Planner, PlannerSettings, Policy, PROFILE_OVERLAYS,
+};
 pub use realtime::run_realtime;
 pub use run::{run_programs, RunStats};
 

@@ -8,6 +8,7 @@ use super::ilqg::Ilqg;
 use super::sampling::PredictiveSampling;
 use super::spline::Spline;
 use super::{Data, MpcError, Reward, SettingsError};
+use crate::envs::mujoco::RewardProfile;
 use crate::envs::Robot;
 
 /// A receding-horizon planner: from the current state, improve the plan;
@@ -229,6 +230,26 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
     ),
 ];
 
+/// What a reward layer changes in its robot's planner, as TOML on top of
+/// [`ROBOT_DEFAULTS`] (a task's own settings go on top of these).
+///
+/// The paper's layer on the quadruped plans with half the noise and four
+/// times the iterations per simulated second. In metres, a 15 cm height
+/// error costs 0.0225 against lingo's 2.25 in decimetres, while the angle
+/// and velocity terms cost what they did; predictive sampling keeps a
+/// candidate only when it beats the nominal on the sum, and at noise 0.04
+/// the angle and velocity costs a candidate's noise buys outweigh the
+/// small gains in height, so in 3 s the paper-style sit-down program left
+/// the torso at 0.28 m in every seed tried (it needs 0.22) and the paw
+/// program never lifted the paw. With noise 0.02 and a plan every 5 ms
+/// the small gains add up: sit-down ends at 0.21 m and the paw 0.15 m up
+/// (BENCHMARKS.md, "the two reward layers").
+pub const PROFILE_OVERLAYS: [(Robot, RewardProfile, &str); 1] = [(
+    Robot::Quadruped,
+    RewardProfile::L2r,
+    "noise = 0.02\ncontrol_interval = 0.005",
+)];
+
 impl Default for PlannerSettings {
     fn default() -> Self {
         Self::for_robot(Robot::Quadruped)
@@ -248,6 +269,39 @@ impl PlannerSettings {
     /// A task's settings: its robot's defaults with the task's TOML on top.
     pub fn for_task(task: &crate::envs::mujoco::tasks::Task) -> Result<Self, MpcError> {
         Self::for_robot(task.robot).with_toml(task.planner)
+    }
+
+    /// A robot's defaults under a reward layer: [`ROBOT_DEFAULTS`] with the
+    /// layer's [`PROFILE_OVERLAYS`] on top.
+    ///
+    /// ```
+    /// use lingo::envs::{mujoco::RewardProfile, Robot};
+    /// use lingo::mpc::PlannerSettings;
+    /// let lingo = PlannerSettings::for_profile(Robot::Quadruped, RewardProfile::Lingo);
+    /// assert_eq!(lingo, PlannerSettings::for_robot(Robot::Quadruped));
+    /// let paper = PlannerSettings::for_profile(Robot::Quadruped, RewardProfile::L2r);
+    /// assert!(paper.control_interval < lingo.control_interval);
+    /// ```
+    pub fn for_profile(robot: Robot, profile: RewardProfile) -> Self {
+        let base = Self::for_robot(robot);
+        match PROFILE_OVERLAYS
+            .iter()
+            .find(|(r, p, _)| *r == robot && *p == profile)
+        {
+            Some((_, _, toml)) => base
+                .with_toml(toml)
+                .expect("the overlays are valid settings (tested)"),
+            None => base,
+        }
+    }
+
+    /// A task's settings under a reward layer: its robot's defaults, the
+    /// layer's overlay, then the task's own TOML.
+    pub fn for_task_with(
+        task: &crate::envs::mujoco::tasks::Task,
+        profile: RewardProfile,
+    ) -> Result<Self, MpcError> {
+        Self::for_profile(task.robot, profile).with_toml(task.planner)
     }
 
     /// These settings with the fields a TOML document sets replaced.
