@@ -420,3 +420,46 @@ fn mpc_runs_a_baseline_program_and_refuses_a_reward_as_one() {
     assert_eq!(untasked.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&out_dir);
 }
+
+/// Under the paper's reward layer the quadruped plans with that layer's
+/// settings (`PROFILE_OVERLAYS`), and `mpc` says so; lingo's layer plans
+/// with the robot's defaults.
+#[test]
+fn mpc_plans_with_the_reward_layers_planner_settings() {
+    let out_dir = std::env::temp_dir().join(format!("lingo-mpc-profile-{}", std::process::id()));
+    let run = |profile: &str| {
+        lingo(&[
+            "mpc",
+            "--task",
+            "face-sunrise",
+            "--profile",
+            profile,
+            "--seconds",
+            "0.1",
+            "--format",
+            "json",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ])
+    };
+    let iterations = |out: &std::process::Output| {
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["iterations_per_simulated_s"].as_f64().unwrap()
+    };
+    let paper = run("l2r");
+    let err = String::from_utf8_lossy(&paper.stderr);
+    assert!(
+        err.contains("planner: the l2r layer's settings (noise = 0.02, control_interval = 0.005)"),
+        "{err}"
+    );
+    let ours = run("lingo");
+    assert!(!String::from_utf8_lossy(&ours.stderr).contains("layer's settings"));
+    // A plan every 5 ms against every 20 ms.
+    assert!(
+        iterations(&paper) > 3.0 * iterations(&ours),
+        "{} vs {}",
+        iterations(&paper),
+        iterations(&ours)
+    );
+    let _ = std::fs::remove_dir_all(&out_dir);
+}
