@@ -3,6 +3,7 @@
 //! `lingo::mpc::sweep`; this module finds the programs, drives the units
 //! and writes the report).
 
+use std::collections::hash_map::Entry;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::ops::ControlFlow;
@@ -115,9 +116,10 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     for (i, unit) in todo.iter().enumerate() {
         let task = unit.program.task;
         let key = (task.name, unit.program.profile);
-        if !settings.contains_key(&key) {
-            settings.insert(key, PlannerSettings::for_task_with(task, key.1)?);
-        }
+        let planner = match settings.entry(key) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => e.insert(PlannerSettings::for_task_with(task, key.1)?),
+        };
         let stop = |_: f64| {
             if super::interrupt::requested() {
                 ControlFlow::Break(())
@@ -125,7 +127,7 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
                 ControlFlow::Continue(())
             }
         };
-        let Some(record) = sweep::run_unit(unit, &settings[&key], a.seconds, stop)? else {
+        let Some(record) = sweep::run_unit(unit, planner, a.seconds, stop)? else {
             super::output::note!(
                 "interrupted; {ran} unit(s) recorded in {}, run the same command to resume",
                 a.out.display()
