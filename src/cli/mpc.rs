@@ -142,10 +142,7 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         }
         plans.extend(spec.plans);
     }
-    if let Some((_, _, overlay)) = lingo::mpc::PROFILE_OVERLAYS
-        .iter()
-        .find(|(r, p, _)| *r == robot_kind && *p == a.profile)
-    {
+    if let Some(overlay) = PlannerSettings::profile_overlay(robot_kind, a.profile) {
         super::output::note!(
             "planner: the {} layer's settings ({})",
             a.profile.name(),

@@ -284,15 +284,20 @@ impl PlannerSettings {
     /// ```
     pub fn for_profile(robot: Robot, profile: RewardProfile) -> Self {
         let base = Self::for_robot(robot);
-        match PROFILE_OVERLAYS
-            .iter()
-            .find(|(r, p, _)| *r == robot && *p == profile)
-        {
-            Some((_, _, toml)) => base
+        match Self::profile_overlay(robot, profile) {
+            Some(toml) => base
                 .with_toml(toml)
                 .expect("the overlays are valid settings (tested)"),
             None => base,
         }
+    }
+
+    /// The layer's entry in [`PROFILE_OVERLAYS`] for this robot, if any.
+    pub fn profile_overlay(robot: Robot, profile: RewardProfile) -> Option<&'static str> {
+        PROFILE_OVERLAYS
+            .iter()
+            .find(|(r, p, _)| *r == robot && *p == profile)
+            .map(|(_, _, toml)| *toml)
     }
 
     /// A task's settings under a reward layer: its robot's defaults, the

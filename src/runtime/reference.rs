@@ -344,8 +344,8 @@ enum OwnedArg {
     Name(String),
 }
 
-/// Convert a recorded setter argument to the form the compiler records.
-/// The recorded value of an omitted setter argument.
+/// The recorded value of an omitted setter argument (the checker admits
+/// omitting only parameters with a default).
 fn default_arg(p: &Param) -> ArgValue {
     match p.default_value() {
         Some(DefaultValue::Int(i)) => ArgValue::Int(i),
@@ -356,6 +356,7 @@ fn default_arg(p: &Param) -> ArgValue {
     }
 }
 
+/// Convert a recorded setter argument to the form the compiler records.
 fn arg_value(d: &Dynamic, ty: &ValueType) -> ArgValue {
     if d.is_unit() {
         return ArgValue::Unset;
