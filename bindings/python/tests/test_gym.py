@@ -46,8 +46,9 @@ def test_options_reach_the_env_and_rendering_is_refused_clearly():
         gym.make("lingo/PandaReach-v3", render_mode="rgb_array")
 
 
-def test_td3_with_her_runs_on_lingo_panda_reach():
+def test_td3_with_her_runs_on_lingo_panda_reach(tmp_path):
     from stable_baselines3 import HerReplayBuffer, TD3
+    from stable_baselines3.common.logger import configure
 
     env = gym.make("lingo/PandaReach-v3")
     model = TD3(
@@ -61,6 +62,9 @@ def test_td3_with_her_runs_on_lingo_panda_reach():
         seed=0,
         verbose=0,
     )
+    # SB3's default logger makes a folder in the system's temp directory
+    # on every run; the test's own directory is removed after it.
+    model.set_logger(configure(str(tmp_path), []))
     model.learn(total_timesteps=300)
     obs, _ = env.reset(seed=0)
     action, _ = model.predict(obs, deterministic=True)
