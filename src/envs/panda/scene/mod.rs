@@ -5,6 +5,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
 use super::broad_phase::AllPairs;
+
+pub mod parts;
 use super::model::{FingerSection, PandaModel};
 
 /// Physics step (s), as panda_gym.
@@ -112,6 +114,10 @@ pub struct Scene {
     /// The fingers' colliders, whatever body carries them.
     finger_colliders: Vec<ColliderHandle>,
     objects: Vec<RigidBodyHandle>,
+    /// Furniture added with [`Scene::add_part`], and the bodies of those
+    /// that move (which a grasp may hold, like an object).
+    parts: Vec<parts::PartState>,
+    movable_parts: Vec<RigidBodyHandle>,
     /// The joint frames on each side, for reading joint angles back.
     arm_frames: [(Isometry<f32>, Isometry<f32>); 7],
     finger_frames: [(Isometry<f32>, Isometry<f32>); 2],
@@ -406,6 +412,8 @@ impl Scene {
             finger_joints,
             finger_colliders,
             objects,
+            parts: Vec::new(),
+            movable_parts: Vec::new(),
             arm_frames,
             finger_frames,
         }
@@ -483,9 +491,9 @@ impl Scene {
                     pair.collider1
                 };
                 pair.has_any_active_contact
-                    && self.colliders[other]
-                        .parent()
-                        .is_some_and(|b| self.objects.contains(&b))
+                    && self.colliders[other].parent().is_some_and(|b| {
+                        self.objects.contains(&b) || self.movable_parts.contains(&b)
+                    })
             })
         })
     }
