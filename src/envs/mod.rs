@@ -1,7 +1,8 @@
 //! The robots: their schemas (data, always built) and their simulations
 //! (behind the `panda` and `mujoco` features).
 //!
-//! [`SCHEMAS`] is the one registry of bundled schemas and [`Robot`] the
+//! [`SCHEMAS`] and the RLBench-style task table ([`rlbench::TASKS`]) are
+//! the one registry of bundled schemas, and [`Robot`] the
 //! one identity of the MuJoCo robots; the CLI, the prompts and the tests
 //! resolve names through them.
 
@@ -17,7 +18,8 @@ use crate::lang::schema::Schema;
 /// A bundled schema's name and how to build it.
 pub type SchemaEntry = (&'static str, fn() -> Schema);
 
-/// Every bundled schema.
+/// Every bundled schema but the RLBench-style tasks' (one per task of
+/// [`rlbench::TASKS`], named by [`rlbench::Task::schema_name`]).
 pub const SCHEMAS: &[SchemaEntry] = &[
     ("panda-reach", panda::reach_schema),
     ("panda-push", panda::push_schema),
@@ -31,9 +33,35 @@ pub const SCHEMAS: &[SchemaEntry] = &[
     ("manipulator-baseline", manipulator::baseline_schema),
 ];
 
-/// Names of every bundled schema, in [`SCHEMAS`] order.
+/// How to build a bundled schema.
+#[derive(Clone, Copy)]
+enum Builder {
+    Fn(fn() -> Schema),
+    Task(rlbench::Task),
+}
+
+impl Builder {
+    fn build(self) -> Schema {
+        match self {
+            Builder::Fn(f) => f(),
+            Builder::Task(t) => t.schema(),
+        }
+    }
+}
+
+/// Every bundled schema's name and builder: [`SCHEMAS`], then the tasks'.
+fn entries() -> impl Iterator<Item = (&'static str, Builder)> {
+    let fixed = SCHEMAS.iter().map(|&(n, f)| (n, Builder::Fn(f)));
+    let tasks = rlbench::TASKS
+        .into_iter()
+        .map(|t| (t.schema_name(), Builder::Task(t)));
+    fixed.chain(tasks)
+}
+
+/// Names of every bundled schema: [`SCHEMAS`] order, then the
+/// RLBench-style tasks' in [`rlbench::TASKS`] order.
 pub fn schema_names() -> impl Iterator<Item = &'static str> {
-    SCHEMAS.iter().map(|(name, _)| *name)
+    entries().map(|(name, _)| name)
 }
 
 /// A bundled schema by name.
@@ -48,10 +76,9 @@ pub fn schema(name: &str) -> Option<Schema> {
         // A controller schema's exploration shield (`Schema::shield`).
         return schema(base).and_then(|s| s.shield());
     }
-    SCHEMAS
-        .iter()
+    entries()
         .find(|(n, _)| *n == name)
-        .map(|(_, build)| build())
+        .map(|(_, builder)| builder.build())
 }
 
 /// The bundled reward schemas a reward program's calls all exist in: what to suggest
@@ -64,17 +91,16 @@ pub fn schema(name: &str) -> Option<Schema> {
 /// ```
 pub fn schemas_declaring(program: &str) -> Vec<&'static str> {
     use crate::lang::diagnostic::Code;
-    SCHEMAS
-        .iter()
-        .filter(|(_, build)| {
-            let schema = build();
+    entries()
+        .filter(|(_, builder)| {
+            let schema = builder.build();
             schema.kind == crate::lang::schema::ProgramKind::Reward
                 && crate::lang::check_source(program, &schema)
                     .diagnostics
                     .iter()
                     .all(|d| !matches!(d.code, Code::UnknownFunction | Code::WrongSchema))
         })
-        .map(|(name, _)| *name)
+        .map(|(name, _)| name)
         .collect()
 }
 

@@ -6,3 +6,4 @@ mod panda_controllers;
 mod panda_env;
 mod panda_physics;
 mod rlbench_primitives;
+mod rlbench_tasks;
