@@ -125,10 +125,17 @@ pub enum Command {
     /// header naming every column.
     Run {
         /// The controller program or answer (`-` reads standard input).
-        controller: PathBuf,
-        /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack.
-        #[arg(long)]
-        env: String,
+        #[arg(required_unless_present = "list_envs")]
+        controller: Option<PathBuf>,
+        /// A panda_gym task (PandaReach, PandaPush, PandaSlide,
+        /// PandaPickAndPlace, PandaStack) or an RLBench-style one
+        /// (push_button, open_drawer, …; see --list-envs).
+        #[arg(long, required_unless_present = "list_envs")]
+        env: Option<String>,
+        /// List the envs, with their schemas, step limits and success
+        /// conditions, and exit.
+        #[arg(long, conflicts_with_all = ["controller", "env"])]
+        list_envs: bool,
         /// Episodes to run.
         #[arg(long, default_value_t = 100)]
         episodes: u64,

@@ -117,14 +117,20 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Schema { name, format, list } => schema::print(name.as_deref(), format, list),
         Command::Demo => demo::run(),
         Command::Run {
-            controller,
-            env,
+            list_envs: true,
+            format,
+            ..
+        } => run::list_envs(format),
+        Command::Run {
+            controller: Some(controller),
+            env: Some(env),
             episodes,
             seed,
             dense,
             trace,
             plot,
             format,
+            ..
         } => run::run(&run::Args {
             controller: &controller,
             env: &env,
@@ -135,6 +141,10 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             plot: plot.as_deref(),
             format,
         }),
+        // clap requires both unless --list-envs is given.
+        Command::Run { .. } => {
+            anyhow::bail!("lingo run needs a controller and --env, or --list-envs")
+        }
         Command::Train(a) => train::train(&a),
         Command::Eval {
             checkpoint,

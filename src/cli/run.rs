@@ -8,7 +8,8 @@ use anyhow::{bail, Context, Result};
 
 use lingo::envs::panda::binding::run_episode;
 use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
-use lingo::envs::panda::task::Task;
+use lingo::envs::panda::task::{Task, TASKS};
+use lingo::envs::rlbench::{self, env::RlbenchEnv};
 use lingo::runtime::Controller;
 
 use super::args::Format;
@@ -46,9 +47,6 @@ pub fn run(a: &Args) -> Result<ExitCode> {
     } = *a;
     const PLOTTED: u64 = 10;
     let mut paths: Vec<super::plot::EpisodePaths> = Vec::new();
-    let Some(task) = Task::parse(env) else {
-        bail!("unknown env `{env}`; choose PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack");
-    };
     // Episode k uses seed + k: the whole range must fit in a u64.
     if seed.checked_add(episodes).is_none() {
         bail!(
@@ -57,6 +55,15 @@ pub fn run(a: &Args) -> Result<ExitCode> {
             u64::MAX - episodes
         );
     }
+    if let Some(task) = rlbench::Task::parse(env) {
+        if trace.is_some() || plot.is_some() || dense {
+            bail!("--trace, --plot and --dense are for the panda_gym tasks; {} has a sparse reward only", task.name());
+        }
+        return run_rlbench(task, a);
+    }
+    let Some(task) = Task::parse(env) else {
+        bail!("unknown env `{env}`; `lingo run --list-envs` lists them");
+    };
     let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
     let name = super::source_name(controller);
     let checked = super::checked_program(controller, &schema)?;
@@ -189,34 +196,19 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         trace: trace.map(|p| p.display().to_string()),
         plot: plot.map(|p| p.display().to_string()),
     };
-    match format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&summary)?),
-        Format::Human => {
-            println!(
-                "{} on {}: success rate {:.3} over {episodes} episodes (seeds {seed}..{}), mean episode length {:.1}, mean return {:.2}{}",
-                summary.controller,
-                summary.env,
-                summary.success_rate,
-                seed + episodes,
-                summary.mean_length,
-                summary.mean_return,
-                match summary.errors.len() {
-                    0 => String::new(),
-                    k => format!(", {k} episode(s) ended by an error"),
+    report(&summary, format)?;
+    if format == Format::Human {
+        if let (Some(p), Some(labelled)) = (plot, drawn) {
+            super::output::note!(
+                "paths of {} episode(s) drawn in {}{}",
+                paths.len(),
+                p.display(),
+                if labelled {
+                    ""
+                } else {
+                    " (no system font found, so without labels)"
                 }
             );
-            if let (Some(p), Some(labelled)) = (plot, drawn) {
-                super::output::note!(
-                    "paths of {} episode(s) drawn in {}{}",
-                    paths.len(),
-                    p.display(),
-                    if labelled {
-                        ""
-                    } else {
-                        " (no system font found, so without labels)"
-                    }
-                );
-            }
         }
     }
     if !summary.errors.is_empty() {
@@ -227,6 +219,29 @@ pub fn run(a: &Args) -> Result<ExitCode> {
         .into());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Print a run's result.
+fn report(summary: &Summary, format: Format) -> Result<()> {
+    match format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(summary)?),
+        Format::Human => println!(
+            "{} on {}: success rate {:.3} over {} episodes (seeds {}..{}), mean episode length {:.1}, mean return {:.2}{}",
+            summary.controller,
+            summary.env,
+            summary.success_rate,
+            summary.episodes,
+            summary.first_seed,
+            summary.first_seed + summary.episodes,
+            summary.mean_length,
+            summary.mean_return,
+            match summary.errors.len() {
+                0 => String::new(),
+                k => format!(", {k} episode(s) ended by an error"),
+            }
+        ),
+    }
+    Ok(())
 }
 
 /// `lingo run`'s result, as text or JSON.
@@ -242,4 +257,111 @@ struct Summary {
     errors: Vec<EpisodeFailure>,
     trace: Option<String>,
     plot: Option<String>,
+}
+
+/// `lingo run --list-envs`: every env, its schema, step limit and what
+/// counts as success.
+pub fn list_envs(format: Format) -> Result<ExitCode> {
+    #[derive(serde::Serialize)]
+    struct Env {
+        env: &'static str,
+        family: &'static str,
+        schema: &'static str,
+        max_steps: usize,
+        success: String,
+    }
+    let mut envs: Vec<Env> = TASKS
+        .iter()
+        .map(|t| Env {
+            env: t.env_name(),
+            family: "panda_gym",
+            schema: t.schema_name(),
+            max_steps: t.max_steps(),
+            success: format!(
+                "the achieved goal within {} m of the desired goal",
+                t.threshold()
+            ),
+        })
+        .collect();
+    envs.extend(rlbench::TASKS.iter().map(|t| Env {
+        env: t.name(),
+        family: "rlbench",
+        schema: t.schema_name(),
+        max_steps: t.max_steps(),
+        success: t.success_condition().to_string(),
+    }));
+    match format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&envs)?),
+        Format::Human => {
+            for e in &envs {
+                println!(
+                    "{:<22} {:<10} {:<30} {:>3} steps  solved when {}",
+                    e.env, e.family, e.schema, e.max_steps, e.success
+                );
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `lingo run` on an RLBench-style task: success rate and episode length.
+fn run_rlbench(task: rlbench::Task, a: &Args) -> Result<ExitCode> {
+    let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
+    let name = super::source_name(a.controller);
+    let checked = super::checked_program(a.controller, &schema)?;
+    let mut c = Controller::from_program(checked.program, &schema)?;
+    let mut env = RlbenchEnv::new(task);
+    let bar = super::output::bar(a.episodes, "episodes");
+    let (mut successes, mut steps_total) = (0u64, 0u64);
+    let mut failures: Vec<EpisodeFailure> = Vec::new();
+    for k in 0..a.episodes {
+        let seed = a.seed + k;
+        match rlbench::env::run_episode(&mut c, &mut env, seed) {
+            Ok(e) => {
+                super::output::detail!(
+                    "episode {k} (seed {seed}): {} after {} steps",
+                    if e.success { "success" } else { "no success" },
+                    e.steps
+                );
+                successes += u64::from(e.success);
+                steps_total += e.steps as u64;
+            }
+            Err(err) => {
+                steps_total += env.steps() as u64;
+                bar.suspend(|| eprintln!("error: episode {k} (seed {seed}), {err}"));
+                failures.push(EpisodeFailure {
+                    episode: k,
+                    seed,
+                    message: err.to_string(),
+                });
+            }
+        }
+        bar.set_message(format!("success {:.2}", successes as f64 / (k + 1) as f64));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let n = a.episodes.max(1) as f64;
+    let summary = Summary {
+        controller: name,
+        env: task.name(),
+        episodes: a.episodes,
+        first_seed: a.seed,
+        success_rate: successes as f64 / n,
+        mean_length: steps_total as f64 / n,
+        // RLBench's reward is 1 on the solving step and 0 otherwise.
+        mean_return: successes as f64 / n,
+        errors: failures,
+        trace: None,
+        plot: None,
+    };
+    report(&summary, a.format)?;
+    if !summary.errors.is_empty() {
+        return Err(super::Rejected(format!(
+            "{} of {} episode(s) ended in an error",
+            summary.errors.len(),
+            a.episodes
+        ))
+        .into());
+    }
+    Ok(ExitCode::SUCCESS)
 }

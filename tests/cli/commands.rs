@@ -463,3 +463,60 @@ fn mpc_plans_with_the_reward_layers_planner_settings() {
     );
     let _ = std::fs::remove_dir_all(&out_dir);
 }
+
+#[test]
+fn run_lists_its_envs_and_runs_an_rlbench_task() {
+    let list = lingo(&["run", "--list-envs"]);
+    assert_eq!(list.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&list.stdout);
+    for task in lingo::envs::rlbench::TASKS {
+        assert!(text.contains(task.name()), "{text}");
+        assert!(text.contains(task.success_condition()), "{text}");
+    }
+    assert!(text.contains("PandaPickAndPlace"), "{text}");
+
+    let run = lingo(&[
+        "run",
+        &repo("examples/controllers/push_button.rhai"),
+        "--env",
+        "push_button",
+        "--episodes",
+        "3",
+        "--format",
+        "json",
+    ]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(run.status.code(), Some(0), "{stdout}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["env"], "push_button");
+    assert_eq!(summary["success_rate"], 1.0);
+
+    // A controller written for another task does not check against this
+    // task's schema; a panda_gym-only option is refused by name.
+    let wrong = lingo(&[
+        "run",
+        &repo("examples/controllers/push_button.rhai"),
+        "--env",
+        "open-drawer",
+        "--episodes",
+        "1",
+    ]);
+    assert_eq!(wrong.status.code(), Some(1));
+    let traced = lingo(&[
+        "run",
+        &repo("examples/controllers/push_button.rhai"),
+        "--env",
+        "push_button",
+        "--trace",
+        "x.csv",
+    ]);
+    assert_eq!(traced.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&traced.stderr).contains("panda_gym tasks"));
+    let unknown = lingo(&[
+        "run",
+        &repo("examples/controllers/push_button.rhai"),
+        "--env",
+        "PandaFly",
+    ]);
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("--list-envs"));
+}
