@@ -551,3 +551,69 @@ fn training_with_a_shield_applies_it_to_the_actors_actions_and_counts_them() {
     plain.run(&mut env, None, &mut go).unwrap();
     assert_eq!(plain.counters().shield_interventions, 0);
 }
+
+/// An `rlbench-*` controller compiled for `task`.
+fn rlbench_controller(task: lingo::envs::rlbench::Task) -> Controller {
+    let src = std::fs::read_to_string(format!(
+        "{}/examples/controllers/{}.rhai",
+        env!("CARGO_MANIFEST_DIR"),
+        task.name()
+    ))
+    .unwrap();
+    Controller::compile(&src, &task.schema()).unwrap()
+}
+
+#[test]
+fn an_rlbench_controller_teaches_through_normalised_actions() {
+    use lingo::envs::rlbench::Task as Rl;
+    use lingo::rl::rlbench::{teacher, LearningEnv};
+    let task = Rl::OpenDrawer;
+    let mut env = LearningEnv::new(task);
+    // The teacher, seen through the learner's [-1, 1] actions, solves the
+    // task as the controller does driving the env directly.
+    let mut t = teacher(task, rlbench_controller(task)).unwrap();
+    let r = evaluate_with(&mut env, 3, &mut t);
+    assert_eq!(r.success, 1.0, "{r:?}");
+    let mut action = [0.0; 7];
+    let obs = env.reset(0);
+    t.act(&obs, &mut action).unwrap();
+    assert!(
+        action.iter().all(|a| (-1.0..=1.0).contains(a)),
+        "{action:?}"
+    );
+    assert!(action[6] == 1.0 || action[6] == -1.0);
+}
+
+#[test]
+fn rlingua_trains_on_an_rlbench_task_with_the_papers_values() {
+    use lingo::envs::rlbench::Task as Rl;
+    use lingo::rl::rlbench::{teacher, LearningEnv};
+    let task = Rl::PushButton;
+    let mut env = LearningEnv::new(task);
+    let mut cfg = TrainConfig::for_env(Algo::Rlingua, task.name()).unwrap();
+    assert_eq!((cfg.td3.gamma, cfg.rlingua.anneal), (0.96, 0.999999));
+    assert_eq!(
+        TrainConfig::for_env(Algo::Td3, task.name())
+            .unwrap()
+            .td3
+            .gamma,
+        0.96
+    );
+    cfg.steps = 120;
+    cfg.learning_starts = 40;
+    cfg.td3.hidden = vec![32, 32];
+    cfg.td3.batch_size = 32;
+    cfg.eval_every = 60;
+    cfg.eval_episodes = 2;
+    cfg.checkpoint_every = 0;
+    cfg.buffer_size = 10_000;
+    cfg.rlingua.p_llm = 0.5;
+    let mut t = Trainer::new(cfg, &env).unwrap();
+    let mut controller = teacher(task, rlbench_controller(task)).unwrap();
+    t.run(&mut env, Some(&mut controller), &mut go).unwrap();
+    let c = t.counters();
+    // The run ends with the episode under way at its budget.
+    assert!(t.history().last().unwrap().step >= 120);
+    assert!(c.controller_steps > 20, "{c:?}");
+    assert_eq!((c.controller_errors, c.env_failures), (0, 0), "{c:?}");
+}

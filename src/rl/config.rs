@@ -304,8 +304,20 @@ impl TrainConfig {
     /// let push = TrainConfig::for_env(Algo::RlinguaPlus, "PandaPush").unwrap();
     /// assert_eq!(push.rlingua.dagger_rounds, 2);
     /// ```
+    ///
+    /// The RLBench-style tasks take RLingua's RLBench values for every
+    /// algorithm ([`RLBENCH_DEFAULTS`]):
+    ///
+    /// ```
+    /// use lingo::rl::config::{Algo, TrainConfig};
+    /// let td3 = TrainConfig::for_env(Algo::Td3, "open_drawer").unwrap();
+    /// assert_eq!(td3.td3.gamma, 0.96);
+    /// ```
     pub fn for_env(algo: Algo, env: &str) -> Result<Self, ConfigError> {
-        let cfg = Self::for_algo(algo);
+        let mut cfg = Self::for_algo(algo);
+        if crate::envs::rlbench::Task::parse(env).is_some() {
+            cfg = cfg.with_toml(RLBENCH_DEFAULTS)?;
+        }
         match ENV_DEFAULTS.iter().find(|(name, _)| *name == env) {
             Some((_, toml)) => cfg.with_toml(toml),
             None => Ok(cfg),
@@ -420,6 +432,13 @@ pub const ENV_DEFAULTS: &[(&str, &str)] = &[
     // BENCHMARKS.md), so they are off there unless asked for.
     ("PandaSlide", "[rlingua]\ndagger_rounds = 0"),
 ];
+
+/// RLingua's values for its RLBench tasks (γ 0.96, p_LLM 0.25, anneal
+/// 0.999999 per step, λ_IM 1), over what [`TrainConfig::for_algo`] sets:
+/// γ for TD3 as for RLingua, as the paper compares them; p_LLM and λ_IM
+/// are the panda_gym values already (RLingua-plus keeps its own λ_IM).
+/// No hindsight relabelling: RLBench's tasks have no goals to relabel.
+pub const RLBENCH_DEFAULTS: &str = "her = false\n[td3]\ngamma = 0.96\n[rlingua]\nanneal = 0.999999";
 
 /// Why a training configuration cannot make a run.
 #[derive(Debug, thiserror::Error)]

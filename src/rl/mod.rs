@@ -34,6 +34,7 @@ pub mod norm;
 pub mod panda;
 pub mod point;
 pub mod replay;
+pub mod rlbench;
 pub mod shield;
 pub mod td3;
 pub mod teacher;
