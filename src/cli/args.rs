@@ -156,7 +156,7 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Human)]
         format: Format,
     },
-    /// Train a policy on a Panda task with TD3 or RLingua.
+    /// Train a policy on a Panda task (panda_gym's or RLBench-style) with TD3 or RLingua.
     ///
     /// Writes into `--out`: `checkpoint.ckpt` (every `--checkpoint-every`
     /// steps, at the end and on Ctrl-C, atomically), `metrics.csv` (one row
@@ -453,7 +453,8 @@ fn parse_fraction(s: &str) -> Result<f64, String> {
 pub enum Generate {
     /// A controller for a Panda task (RLingua's prompt: phase plan, then code).
     Controller {
-        /// The env: PandaReach, PandaPush, PandaSlide, PandaPickAndPlace, PandaStack.
+        /// The env: PandaReach, PandaPush, PandaSlide, PandaPickAndPlace,
+        /// PandaStack, or an RLBench-style task (`lingo run --list-envs`).
         #[arg(long)]
         env: String,
         /// Task description; the env's bundled description by default.
@@ -507,8 +508,9 @@ pub enum Generate {
 /// `lingo train`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct TrainArgs {
-    /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack
-    /// (with --resume, the run's own).
+    /// PandaReach, PandaPush, PandaSlide, PandaPickAndPlace, PandaStack or
+    /// an RLBench-style task such as open_drawer (`lingo run --list-envs`;
+    /// with --resume, the run's own).
     #[arg(long, required_unless_present = "resume")]
     pub env: Option<String>,
     /// td3, rlingua (the paper) or rlingua-plus (this project's changes).
@@ -704,7 +706,7 @@ pub enum Experiment {
     /// plot of mean evaluation success against environment steps with a
     /// band over seeds, and a table.
     SampleEfficiency {
-        /// The Panda task.
+        /// The task (a panda_gym or an RLBench-style one).
         #[arg(long)]
         env: String,
         /// The controller RLingua learns from.

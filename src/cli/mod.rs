@@ -16,6 +16,7 @@ mod run;
 mod schema;
 mod sweep;
 mod train;
+mod train_env;
 
 use std::path::Path;
 use std::process::ExitCode;

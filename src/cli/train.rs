@@ -9,16 +9,13 @@ use serde::{Deserialize, Serialize};
 
 use super::args::{AlgoArg, Format, TrainArgs, TrainKnobs};
 use super::plot::{draw_bands, draw_time_series, Band, Panel, XAxis};
-use lingo::envs::panda::binding::PandaBinding;
-use lingo::envs::panda::env::{ControlMode, PandaEnv, RewardType};
-use lingo::envs::panda::task::Task;
+use super::train_env::{TrainEnv, TrainTask};
 use lingo::rl::config::{Algo, TrainConfig};
 use lingo::rl::experiment;
-use lingo::rl::shield::{ControllerShield, Shield};
-use lingo::rl::teacher::{ControllerTeacher, Teacher};
+use lingo::rl::shield::Shield;
+use lingo::rl::teacher::Teacher;
 use lingo::rl::trainer::{evaluate_with, EvalPoint, Event, Stopped};
 use lingo::rl::Trainer;
-use lingo::runtime::Controller;
 
 use lingo::rl::experiment::CHECKPOINT;
 const META: &str = "run.toml";
@@ -45,25 +42,16 @@ fn set_threads(threads: Option<usize>) -> Result<()> {
     Ok(())
 }
 
-fn task_of(env: &str) -> Result<Task> {
-    Task::parse(env).with_context(|| {
-        format!("unknown env `{env}`; choose PandaReach, PandaPush, PandaSlide, PandaPickAndPlace or PandaStack")
-    })
-}
-
-fn make_env(task: Task, dense: bool) -> PandaEnv {
-    let reward = if dense {
-        RewardType::Dense
-    } else {
-        RewardType::Sparse
-    };
-    PandaEnv::new(task, reward, ControlMode::EndEffector)
-}
-
 /// The training configuration for `algo` on `task` with the command
 /// line's changes.
-fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Result<TrainConfig> {
-    let mut cfg = TrainConfig::for_env(algo, task.env_name())?;
+fn config(
+    task: TrainTask,
+    algo: Algo,
+    steps: u64,
+    seed: u64,
+    k: &TrainKnobs,
+) -> Result<TrainConfig> {
+    let mut cfg = TrainConfig::for_env(algo, task.name())?;
     cfg.steps = steps;
     cfg.seed = seed;
     cfg.eval_every = k.eval_every;
@@ -171,25 +159,6 @@ fn config(task: Task, algo: Algo, steps: u64, seed: u64, k: &TrainKnobs) -> Resu
     Ok(cfg)
 }
 
-/// Check and compile a controller for `task`; diagnostics go to stderr.
-fn teacher(task: Task, path: &Path) -> Result<ControllerTeacher<PandaBinding>> {
-    let schema = lingo::envs::schema(task.schema_name()).expect("bundled");
-    let checked = super::checked_program(path, &schema)?;
-    let c = Controller::from_program(checked.program, &schema)?;
-    Ok(lingo::rl::panda::teacher(task, c)?)
-}
-
-/// Check and compile an exploration shield for `task`.
-fn shield(task: Task, path: &Path) -> Result<ControllerShield<PandaBinding>> {
-    let base = lingo::envs::schema(task.schema_name()).expect("bundled");
-    let schema = base
-        .shield()
-        .expect("the Panda schemas have vector actions");
-    let checked = super::checked_program(path, &schema)?;
-    let program = Controller::from_program(checked.program, &schema)?;
-    Ok(lingo::rl::panda::shield(task, program)?)
-}
-
 /// Flags `--resume` applies; the run's own settings decide the rest.
 const RESUME_APPLIES: [&str; 6] = ["steps", "controller", "shield", "threads", "out", "resume"];
 
@@ -200,9 +169,9 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
     let (mut trainer, controller_file, task, dense) = if a.resume {
         let mut t = Trainer::load(&ckpt)
             .with_context(|| format!("resuming from {} (no run to resume?)", ckpt.display()))?;
-        let task = task_of(t.env_name())?;
+        let task = TrainTask::parse(t.env_name())?;
         let algo = t.config().algo;
-        let given_env = a.env.as_deref().map(task_of).transpose()?;
+        let given_env = a.env.as_deref().map(TrainTask::parse).transpose()?;
         let given_algo = a
             .given
             .iter()
@@ -213,9 +182,9 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
                 "{} holds a {} run on {}, not {} on {}",
                 a.out.display(),
                 algo.name(),
-                task.env_name(),
+                task.name(),
                 given_algo.unwrap_or(algo).name(),
-                given_env.unwrap_or(task).env_name()
+                given_env.unwrap_or(task).name()
             );
         }
         let ignored: Vec<String> = a
@@ -235,7 +204,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
         super::output::note!(
             "resuming the {} run on {} in {} at step {}{}{}",
             algo.name(),
-            task.env_name(),
+            task.name(),
             a.out.display(),
             t.env_steps(),
             if applied.is_empty() {
@@ -263,7 +232,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
             .or_else(|| copy.exists().then_some(copy));
         (t, file, task, dense)
     } else {
-        let task = task_of(
+        let task = TrainTask::parse(
             a.env
                 .as_deref()
                 .expect("clap requires --env without --resume"),
@@ -282,7 +251,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
                 .with_toml(&text)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         }
-        let env = make_env(task, a.dense);
+        let env = task.make(a.dense)?;
         (
             Trainer::new(cfg, &env)?,
             a.controller.clone(),
@@ -291,13 +260,13 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
         )
     };
     let algo = trainer.config().algo;
-    let mut env = make_env(task, dense);
+    let mut env = task.make(dense)?;
     let mut teacher = match (algo.guided(), &controller_file) {
         (true, None) => bail!(
             "--algo {} learns from a controller; give --controller FILE",
             algo.name()
         ),
-        (true, Some(f)) => Some(teacher(task, f)?),
+        (true, Some(f)) => Some(task.teacher(f)?),
         (false, Some(_)) => {
             super::output::note!("note: td3 does not use the controller; ignoring --controller");
             None
@@ -311,7 +280,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
                 .with_context(|| format!("copying {} into the run", f.display()))?;
         }
     }
-    let mut shield = a.shield.as_deref().map(|f| shield(task, f)).transpose()?;
+    let mut shield = a.shield.as_deref().map(|f| task.shield(f)).transpose()?;
     if let (false, Some(f)) = (a.resume, &a.shield) {
         std::fs::copy(f, a.out.join(SHIELD_COPY))
             .with_context(|| format!("copying {} into the run", f.display()))?;
@@ -319,8 +288,8 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
     let stopped = run_one(
         &mut trainer,
         &mut env,
-        teacher.as_mut().map(|c| c as &mut dyn Teacher),
-        shield.as_mut().map(|s| s as &mut dyn Shield),
+        teacher.as_mut().map(|t| t.as_mut() as &mut dyn Teacher),
+        shield.as_mut().map(|s| s.as_mut() as &mut dyn Shield),
         &a.out,
         true,
     )?;
@@ -329,7 +298,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
         println!(
             "{} {} seed {}: {} steps, eval success {:.2} (mean return {:.2}, length {:.1}), training success {:.2}",
             algo.name(),
-            task.env_name(),
+            task.name(),
             trainer.config().seed,
             trainer.env_steps(),
             p.success,
@@ -371,7 +340,7 @@ pub fn train(a: &TrainArgs) -> Result<ExitCode> {
         println!(
             "interrupted at step {}; continue with: lingo train --env {} --algo {} --out {} --steps {} --resume",
             trainer.env_steps(),
-            task.env_name(),
+            task.name(),
             algo.name(),
             a.out.display(),
             trainer.config().steps
@@ -387,9 +356,15 @@ fn read_meta(dir: &Path) -> Option<RunMeta> {
     toml::from_str(&text).ok()
 }
 
-fn write_meta(out: &Path, task: Task, algo: Algo, dense: bool, cfg: &TrainConfig) -> Result<()> {
+fn write_meta(
+    out: &Path,
+    task: TrainTask,
+    algo: Algo,
+    dense: bool,
+    cfg: &TrainConfig,
+) -> Result<()> {
     let meta = RunMeta {
-        env: task.env_name().into(),
+        env: task.name().into(),
         algo: algo.name().into(),
         dense,
         config: Some(cfg.clone()),
@@ -402,7 +377,7 @@ fn write_meta(out: &Path, task: Task, algo: Algo, dense: bool, cfg: &TrainConfig
 /// metrics and the curve into `out`.
 fn run_one(
     t: &mut Trainer,
-    env: &mut PandaEnv,
+    env: &mut TrainEnv,
     teacher: Option<&mut dyn Teacher>,
     shield: Option<&mut dyn Shield>,
     out: &Path,
@@ -577,35 +552,35 @@ pub fn eval(a: &EvalArgs) -> Result<ExitCode> {
     };
     let checkpoint = checkpoint.as_path();
     let mut t = Trainer::load(checkpoint)?;
-    let task = task_of(t.env_name())?;
+    let task = TrainTask::parse(t.env_name())?;
     let residual = t.config().rlingua.residual_on(t.config().algo);
     let mut base = match (residual, a.controller) {
         (true, None) => bail!(
             "{} holds a residual policy, which corrects a controller: pass the run's --controller FILE",
             checkpoint.display()
         ),
-        (true, Some(path)) => Some(teacher(task, path)?),
+        (true, Some(path)) => Some(task.teacher(path)?),
         (false, _) => None,
     };
     let dense = checkpoint
         .parent()
         .and_then(read_meta)
         .is_some_and(|m| m.dense);
-    let mut env = make_env(task, dense);
+    let mut env = task.make(dense)?;
     let first_seed = a.seed.unwrap_or(lingo::rl::trainer::EVAL_SEED_BASE);
     let episodes = a.episodes;
     let r = t.evaluate_from(
         &mut env,
         episodes,
         first_seed,
-        base.as_mut().map(|b| b as &mut dyn Teacher),
+        base.as_mut().map(|b| b.as_mut() as &mut dyn Teacher),
     );
     match a.format {
         Format::Json => {
             let value = serde_json::json!({
                 "checkpoint": checkpoint.display().to_string(),
                 "algo": t.config().algo.name(),
-                "env": task.env_name(),
+                "env": task.name(),
                 "env_steps": t.env_steps(),
                 "episodes": episodes,
                 "first_seed": first_seed,
@@ -620,7 +595,7 @@ pub fn eval(a: &EvalArgs) -> Result<ExitCode> {
             t.config().algo.name(),
             checkpoint.display(),
             t.env_steps(),
-            task.env_name(),
+            task.name(),
             r.success,
             r.mean_return,
             r.mean_length
@@ -642,11 +617,11 @@ pub struct Experiment<'a> {
 
 pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
     set_threads(x.knobs.threads)?;
-    let task = task_of(x.env)?;
+    let task = TrainTask::parse(x.env)?;
     std::fs::create_dir_all(x.out).with_context(|| format!("creating {}", x.out.display()))?;
-    let mut env = make_env(task, false);
-    let mut controller = teacher(task, x.controller)?;
-    let controller_alone = evaluate_with(&mut env, x.knobs.eval_episodes * 2, &mut controller);
+    let mut env = task.make(false)?;
+    let mut controller = task.teacher(x.controller)?;
+    let controller_alone = evaluate_with(&mut env, x.knobs.eval_episodes * 2, controller.as_mut());
     eprintln!(
         "controller alone: success {:.2} over {} episodes",
         controller_alone.success,
@@ -658,7 +633,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         &specs,
         x.steps,
         &mut env,
-        Some(&mut controller as &mut dyn Teacher),
+        Some(controller.as_mut()),
         |spec| {
             let cfg = config(task, spec.algo, x.steps, spec.seed, x.knobs)?;
             write_meta(&spec.dir, task, spec.algo, false, &cfg)?;
@@ -718,7 +693,7 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         &x.out.join("sample_efficiency.png"),
         &format!(
             "{}: evaluation success, mean and range over {} seeds",
-            task.env_name(),
+            task.name(),
             x.seeds
         ),
         "environment steps",
@@ -733,8 +708,9 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
 
 #[cfg(test)]
 mod tests {
-    use super::{config, curve_panels, Algo, Task, TrainKnobs};
+    use super::{config, curve_panels, Algo, TrainKnobs, TrainTask};
     use clap::Parser;
+    use lingo::envs::panda::task::Task;
 
     #[derive(Parser)]
     struct Knobs {
@@ -748,10 +724,16 @@ mod tests {
             Knobs::parse_from(std::iter::once("lingo").chain(args.iter().copied())).k
         };
         let rounds = |task, args: &[&str]| {
-            config(task, Algo::RlinguaPlus, 1000, 0, &knobs(args))
-                .unwrap()
-                .rlingua
-                .dagger_rounds
+            config(
+                TrainTask::Panda(task),
+                Algo::RlinguaPlus,
+                1000,
+                0,
+                &knobs(args),
+            )
+            .unwrap()
+            .rlingua
+            .dagger_rounds
         };
         assert_eq!(rounds(Task::PickAndPlace, &[]), 2);
         assert_eq!(rounds(Task::Slide, &[]), 0);

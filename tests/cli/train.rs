@@ -393,3 +393,75 @@ fn train_takes_an_exploration_shield_and_refuses_one_that_does_not_check() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_rlbench_task_trains_with_its_controller_and_a_shield_and_evaluates() {
+    let dir = run_dir("rlbench");
+    let out = dir.to_str().unwrap();
+    let shield = dir.with_extension("shield.rhai");
+    // Keep the gripper closed: a button is pressed with closed fingers.
+    std::fs::write(
+        &shield,
+        "fn shield(proposed_action) {\n    let a = proposed_action;\n    a[6] = 0.0;\n    a\n}\n",
+    )
+    .unwrap();
+    let mut args = vec![
+        "train",
+        "--env",
+        "push_button",
+        "--algo",
+        "rlingua",
+        "--controller",
+    ];
+    let controller = example("push_button.rhai");
+    args.push(&controller);
+    let shield_path = shield.to_str().unwrap().to_string();
+    args.extend(["--shield", &shield_path, "--steps", "200", "--out", out]);
+    args.extend(SMALL);
+    let run = lingo(&args);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("rlingua push_button seed 0"), "{stdout}");
+    assert!(stdout.contains("shield: changed"), "{stdout}");
+    let meta = std::fs::read_to_string(dir.join("run.toml")).unwrap();
+    assert!(
+        meta.contains("env = \"push_button\"") && meta.contains("gamma = 0.96"),
+        "{meta}"
+    );
+    assert!(!metrics_rows(&dir).is_empty());
+
+    let eval = lingo(&[
+        "eval",
+        "--checkpoint",
+        out,
+        "--episodes",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(eval.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&eval.stdout).unwrap();
+    assert_eq!(v["env"], "push_button");
+
+    // panda_gym's dense reward is not RLBench's.
+    let dense = lingo(&[
+        "train",
+        "--env",
+        "open_drawer",
+        "--dense",
+        "--steps",
+        "10",
+        "--out",
+        &format!("{out}-dense"),
+    ]);
+    assert_eq!(dense.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&dense.stderr).contains("sparse"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(format!("{out}-dense"));
+    let _ = std::fs::remove_file(&shield);
+}
