@@ -99,7 +99,7 @@ impl ControllerRequest {
             task: task.map_or_else(|| t.task.clone(), |s| s.trim().to_string()),
             feedback: None,
             template_env: None,
-            hints: t.hints.clone(),
+            hints: prompts.controller_hints(env),
         })
     }
 

@@ -84,6 +84,12 @@ pub const CONTROLLER_EXAMPLES: &[(&str, &str)] = &[
         "PandaStack",
         include_str!("../../examples/controllers/stack.rhai"),
     ),
+    // RLingua's code-template variant shows push_button's controller as
+    // the template for meat_off_grill's.
+    (
+        "push_button",
+        include_str!("../../examples/controllers/push_button.rhai"),
+    ),
 ];
 
 /// A rendered prompt and the template it came from.
@@ -95,7 +101,7 @@ pub struct Rendered {
     pub text: String,
 }
 
-/// A Panda task the controller pipeline knows.
+/// A task the controller pipeline knows (a Panda task or an RLBench-style one).
 #[derive(Clone, Debug, Deserialize)]
 pub struct ControllerTask {
     /// The schema its controllers are checked against.
@@ -106,6 +112,10 @@ pub struct ControllerTask {
     /// task's thresholds and what a grasp needs).
     #[serde(default)]
     pub hints: Vec<String>,
+    /// A shared set of hints from the file's `[hints]` table, given
+    /// before the task's own (the RLBench tasks share theirs).
+    #[serde(default)]
+    pub hint_set: Option<String>,
 }
 
 /// The example the Reward Coder is shown, and how its prompts name the
@@ -122,6 +132,8 @@ pub struct CoderExample {
 
 #[derive(Deserialize)]
 struct TaskFile {
+    #[serde(default)]
+    hints: BTreeMap<String, Vec<String>>,
     controller: BTreeMap<String, ControllerTask>,
     coder_example: BTreeMap<String, CoderExample>,
 }
@@ -155,6 +167,16 @@ impl Prompts {
             name: "tasks.toml".into(),
             detail: e.to_string(),
         })?;
+        for (env, t) in &tasks.controller {
+            if let Some(set) = &t.hint_set {
+                if !tasks.hints.contains_key(set) {
+                    return Err(LlmError::Template {
+                        name: "tasks.toml".into(),
+                        detail: format!("`{env}` names hint set `{set}`, which is not in [hints]"),
+                    });
+                }
+            }
+        }
         Ok(Self { env, tasks })
     }
 
@@ -172,9 +194,30 @@ impl Prompts {
         })
     }
 
-    /// The Panda task of an env name (`PandaPickAndPlace`).
+    /// The task of an env name (`PandaPickAndPlace`, `open_drawer`).
     pub fn controller_task(&self, env: &str) -> Option<&ControllerTask> {
         self.tasks.controller.get(env)
+    }
+
+    /// The code stage's hints for `env`: its shared set's, then its own.
+    ///
+    /// ```
+    /// let p = lingo::llm::Prompts::bundled().unwrap();
+    /// let h = p.controller_hints("open_drawer");
+    /// assert!(h.first().unwrap().contains("get_action"));
+    /// assert!(h.last().unwrap().contains("-x"));
+    /// ```
+    pub fn controller_hints(&self, env: &str) -> Vec<String> {
+        let Some(t) = self.controller_task(env) else {
+            return Vec::new();
+        };
+        let shared = t.hint_set.as_ref().and_then(|s| self.tasks.hints.get(s));
+        shared
+            .into_iter()
+            .flatten()
+            .chain(&t.hints)
+            .cloned()
+            .collect()
     }
 
     /// Env names with a controller task.
