@@ -13,7 +13,7 @@ use crate::envs::panda::ik::{self, IkSettings};
 use crate::envs::panda::kinematics::grasp_pose;
 use crate::envs::panda::model::PandaModel;
 use crate::envs::panda::scene::{Fingers, Scene, Table, SUBSTEPS};
-use crate::runtime::{Controller, Inputs, RuntimeError};
+use crate::runtime::{Controller, Inputs};
 
 /// The largest displacement per axis and step the env executes (m):
 /// RLingua's default action limit. Larger requests are clipped.
@@ -269,26 +269,9 @@ pub fn layout(task: Task) -> Vec<(&'static str, usize)> {
     fields
 }
 
-/// Why an episode with a controller stopped early.
-#[derive(Debug, thiserror::Error)]
-pub enum EpisodeError {
-    /// The controller failed, or its schema is not the task's.
-    #[error("step {step}: controller error: {error}")]
-    Controller {
-        /// Steps completed before the failure.
-        step: usize,
-        /// The runtime's error.
-        error: RuntimeError,
-    },
-    /// The env refused the action or the physics diverged.
-    #[error("step {step}: {error}")]
-    Env {
-        /// Steps completed before the failure.
-        step: usize,
-        /// The env's error.
-        error: EnvError,
-    },
-}
+/// Why an episode with a controller stopped early: the controller failed
+/// or the env refused its action, as on the panda_gym tasks.
+pub use crate::envs::panda::binding::EpisodeError;
 
 /// How an episode ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
