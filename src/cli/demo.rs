@@ -2,7 +2,8 @@
 //! runs every bundled example program on sample inputs, then replays the
 //! LLM pipelines (RLingua's controller prompt, L2R's two stages) from the
 //! bundled transcripts, repair loop included, and runs the Panda
-//! controllers for a few episodes on their rapier tasks, and two reward
+//! controllers for a few episodes on their rapier tasks (panda_gym's and
+//! RLingua's RLBench ones), and two reward
 //! programs under model-predictive control on the MuJoCo robots.
 
 use std::process::ExitCode;
@@ -43,6 +44,66 @@ const CONTROLLERS: &[(&str, &str, &str)] = &[
         "rlbench_reach.rhai",
         "rlbench-pose",
         include_str!("../../examples/controllers/rlbench_reach.rhai"),
+    ),
+    (
+        "push_button.rhai",
+        "rlbench-push-button",
+        include_str!("../../examples/controllers/push_button.rhai"),
+    ),
+    (
+        "take_lid_off_saucepan.rhai",
+        "rlbench-take-lid-off-saucepan",
+        include_str!("../../examples/controllers/take_lid_off_saucepan.rhai"),
+    ),
+    (
+        "take_umbrella_out_of_umbrella_stand.rhai",
+        "rlbench-take-umbrella-out-of-umbrella-stand",
+        include_str!("../../examples/controllers/take_umbrella_out_of_umbrella_stand.rhai"),
+    ),
+    (
+        "slide_block_to_target.rhai",
+        "rlbench-slide-block-to-target",
+        include_str!("../../examples/controllers/slide_block_to_target.rhai"),
+    ),
+    (
+        "close_jar.rhai",
+        "rlbench-close-jar",
+        include_str!("../../examples/controllers/close_jar.rhai"),
+    ),
+    (
+        "meat_off_grill.rhai",
+        "rlbench-meat-off-grill",
+        include_str!("../../examples/controllers/meat_off_grill.rhai"),
+    ),
+    (
+        "phone_on_base.rhai",
+        "rlbench-phone-on-base",
+        include_str!("../../examples/controllers/phone_on_base.rhai"),
+    ),
+    (
+        "put_item_in_container.rhai",
+        "rlbench-put-item-in-container",
+        include_str!("../../examples/controllers/put_item_in_container.rhai"),
+    ),
+    (
+        "open_drawer.rhai",
+        "rlbench-open-drawer",
+        include_str!("../../examples/controllers/open_drawer.rhai"),
+    ),
+    (
+        "close_drawer.rhai",
+        "rlbench-close-drawer",
+        include_str!("../../examples/controllers/close_drawer.rhai"),
+    ),
+    (
+        "take_usb_out_of_computer.rhai",
+        "rlbench-take-usb-out-of-computer",
+        include_str!("../../examples/controllers/take_usb_out_of_computer.rhai"),
+    ),
+    (
+        "unplug_charger.rhai",
+        "rlbench-unplug-charger",
+        include_str!("../../examples/controllers/unplug_charger.rhai"),
     ),
 ];
 
@@ -176,6 +237,7 @@ pub fn run() -> Result<ExitCode> {
         }
     }
     failures += panda_episodes()?;
+    failures += rlbench_episodes()?;
     guided_learning()?;
     failures += planned_motions()?;
     failures += llm_pipelines()?;
@@ -183,7 +245,7 @@ pub fn run() -> Result<ExitCode> {
         bail!("{failures} example(s) failed");
     }
     println!(
-        "\nall {} examples, the Panda episodes, the guided learner, the planned motions and the LLM pipelines ran; see `lingo run --help`, `lingo train --help`, `lingo mpc --help`, `lingo check --help` and `lingo generate --help`",
+        "\nall {} examples, the Panda episodes (panda_gym's and RLBench's tasks), the guided learner, the planned motions and the LLM pipelines ran; see `lingo run --help`, `lingo train --help`, `lingo mpc --help`, `lingo check --help` and `lingo generate --help`",
         CONTROLLERS.len() + REWARDS.len()
     );
     Ok(ExitCode::SUCCESS)
@@ -293,6 +355,50 @@ fn panda_episodes() -> Result<usize> {
             println!(
                 "  {name} on {}: {successes}/{EPISODES} solved, {:.1} steps per episode",
                 Task::env_name(task),
+                steps as f64 / EPISODES as f64
+            )
+        });
+    }
+    bar.finish_and_clear();
+    Ok(failures)
+}
+
+/// Each RLBench-style task's bundled controller for a few episodes.
+fn rlbench_episodes() -> Result<usize> {
+    use lingo::envs::rlbench::{env, TASKS};
+    const EPISODES: u64 = 3;
+    println!(
+        "\nRLingua's RLBench tasks on the same Panda, {EPISODES} seeded episodes per controller:"
+    );
+    let mut failures = 0;
+    let bar = super::output::bar(TASKS.len() as u64 * EPISODES, "episodes");
+    for task in TASKS {
+        let (name, _, src) = CONTROLLERS
+            .iter()
+            .find(|c| c.1 == task.schema_name())
+            .expect("every RLBench-style task has a bundled controller");
+        let schema = task.schema();
+        let mut c = Controller::compile(src, &schema)?;
+        let mut e = env::RlbenchEnv::new(task);
+        let (mut successes, mut steps) = (0, 0);
+        for seed in 0..EPISODES {
+            match env::run_episode(&mut c, &mut e, seed) {
+                Ok(ep) => {
+                    successes += usize::from(ep.success);
+                    steps += ep.steps;
+                }
+                Err(err) => {
+                    bar.suspend(|| println!("  {name}: episode {seed}, {err}"));
+                    failures += 1;
+                }
+            }
+            bar.inc(1);
+        }
+        bar.suspend(|| {
+            println!(
+                "  {name} on {} ({}): {successes}/{EPISODES} solved, {:.1} steps per episode",
+                task.name(),
+                task.group().name(),
                 steps as f64 / EPISODES as f64
             )
         });

@@ -164,6 +164,10 @@ fn demo_runs_offline() {
         text.contains("agrees with Rhai") && !text.contains("DIFFERS"),
         "{text}"
     );
+    for task in lingo::envs::rlbench::TASKS {
+        let line = format!("{0}.rhai on {0} ", task.name());
+        assert!(text.contains(&line), "{line}: {text}");
+    }
 }
 
 #[test]
