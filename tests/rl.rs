@@ -13,7 +13,11 @@ use lingo::rl::{Env, Observation, Trainer};
 use lingo::runtime::Controller;
 
 fn small(algo: Algo, steps: u64) -> TrainConfig {
-    let mut cfg = TrainConfig::for_algo(algo);
+    shrink(TrainConfig::for_algo(algo), steps)
+}
+
+/// `cfg` with small networks and batches, `steps` long, no checkpoints.
+fn shrink(mut cfg: TrainConfig, steps: u64) -> TrainConfig {
     cfg.steps = steps;
     cfg.td3.hidden = vec![64, 64];
     cfg.td3.batch_size = 64;
@@ -599,14 +603,12 @@ fn rlingua_trains_on_an_rlbench_task_with_the_papers_values() {
             .gamma,
         0.96
     );
-    cfg.steps = 120;
+    cfg = shrink(cfg, 120);
     cfg.learning_starts = 40;
     cfg.td3.hidden = vec![32, 32];
     cfg.td3.batch_size = 32;
     cfg.eval_every = 60;
     cfg.eval_episodes = 2;
-    cfg.checkpoint_every = 0;
-    cfg.buffer_size = 10_000;
     cfg.rlingua.p_llm = 0.5;
     let mut t = Trainer::new(cfg, &env).unwrap();
     let mut controller = teacher(task, rlbench_controller(task)).unwrap();
