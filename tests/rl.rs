@@ -619,3 +619,52 @@ fn rlingua_trains_on_an_rlbench_task_with_the_papers_values() {
     assert!(c.controller_steps > 20, "{c:?}");
     assert_eq!((c.controller_errors, c.env_failures), (0, 0), "{c:?}");
 }
+
+#[test]
+fn the_bundled_shield_keeps_a_held_item_until_it_is_over_the_container() {
+    use lingo::envs::rlbench::Task as Rl;
+    use lingo::rl::rlbench::{shield, teacher, LearningEnv};
+    use lingo::rl::shield::Shield;
+    let task = Rl::PutItemInContainer;
+    let src = std::fs::read_to_string(format!(
+        "{}/examples/shields/put_item_in_container.rhai",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let schema = task.schema().shield().unwrap();
+    let mut guard = shield(task, Controller::compile(&src, &schema).unwrap()).unwrap();
+    let mut controller = teacher(task, rlbench_controller(task)).unwrap();
+    let mut env = LearningEnv::new(task);
+    let mut obs = env.reset(3);
+    // Along the controller's own episode: its actions are never changed
+    // (it releases only over the container), and an "open" proposed in
+    // their place is refused only while the item is carried.
+    let mut refused = Vec::new();
+    loop {
+        let mut action = [0.0; 7];
+        controller.act(&obs, &mut action).unwrap();
+        let mut own = action;
+        assert!(
+            !guard.apply(&obs, &mut own).unwrap(),
+            "{action:?} → {own:?}"
+        );
+        let mut release = action;
+        release[6] = 1.0;
+        let changed = guard.apply(&obs, &mut release).unwrap();
+        assert_eq!(release[..6], action[..6], "only the gripper is shielded");
+        refused.push(changed);
+        let step = env.step(&action).unwrap();
+        if step.terminated || step.truncated {
+            assert!(step.success);
+            break;
+        }
+        obs = step.obs;
+    }
+    let carried = refused.iter().filter(|&&r| r).count();
+    assert!(!refused[0], "nothing is held at the start");
+    assert!(carried >= 3, "{refused:?}");
+    assert!(
+        !refused.last().unwrap(),
+        "the release over the container passes"
+    );
+}

@@ -656,7 +656,8 @@ pub struct TrainKnobs {
     /// stable-baselines3).
     #[arg(long, value_name = "N")]
     pub gradient_steps: Option<usize>,
-    /// Discount (default: 0.99 for td3, 0.975 for rlingua).
+    /// Discount (default 0.975, RLingua's on panda_gym, for every algorithm; 0.96 on
+    /// the RLBench-style tasks).
     #[arg(long)]
     pub gamma: Option<f32>,
     /// Adam's learning rate for actor and critics (default 0.001).

@@ -261,9 +261,15 @@ pub struct TrainConfig {
 }
 
 impl TrainConfig {
-    /// Defaults for `algo`: stable-baselines3's TD3 values; the paper's
-    /// panda_gym values for RLingua (γ 0.975, p_LLM 0.25, λ 0.99995,
-    /// λ_IM 1); RLingua-plus adds HER and the extensions.
+    /// Defaults for `algo`: stable-baselines3's TD3 values but for the
+    /// discount; the paper's panda_gym values for RLingua (γ 0.975, p_LLM
+    /// 0.25, λ 0.99995, λ_IM 1); RLingua-plus adds HER and the extensions.
+    ///
+    /// TD3 discounts by RLingua's 0.975 rather than stable-baselines3's
+    /// 0.99: the paper compares the two at the same γ, and with a sparse
+    /// reward of −1 per step γ sets the Q scale (−40 against −100 at
+    /// worst), so a baseline at another γ differs in more than the
+    /// controller.
     pub fn for_algo(algo: Algo) -> Self {
         let mut cfg = TrainConfig {
             algo,
@@ -282,11 +288,10 @@ impl TrainConfig {
             eval_episodes: 50,
             checkpoint_every: 10_000,
         };
+        cfg.td3.gamma = 0.975;
         match algo {
-            Algo::Td3 => {}
-            Algo::Rlingua => cfg.td3.gamma = 0.975,
+            Algo::Td3 | Algo::Rlingua => {}
             Algo::RlinguaPlus => {
-                cfg.td3.gamma = 0.975;
                 cfg.rlingua = RlinguaConfig::plus();
                 cfg.her = true;
             }
@@ -515,5 +520,16 @@ mod tests {
         assert!(!r.actor_learns_at(Algo::RlinguaPlus, 19_999));
         assert!(r.actor_learns_at(Algo::RlinguaPlus, 20_000));
         assert!(r.actor_learns_at(Algo::Rlingua, 0));
+    }
+
+    #[test]
+    fn td3_discounts_as_rlingua_does_on_every_env() {
+        for env in ["PandaPickAndPlace", "PandaPush", "open_drawer"] {
+            let gammas: Vec<f32> = [Algo::Td3, Algo::Rlingua, Algo::RlinguaPlus]
+                .iter()
+                .map(|&a| TrainConfig::for_env(a, env).unwrap().td3.gamma)
+                .collect();
+            assert!(gammas.iter().all(|&g| g == gammas[0]), "{env}: {gammas:?}");
+        }
     }
 }
