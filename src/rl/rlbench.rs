@@ -86,7 +86,7 @@ impl Env for LearningEnv {
         Ok(Step {
             obs: plain(s.observation),
             reward: s.reward,
-            terminated: s.success,
+            terminated: s.success || s.lost,
             truncated: s.truncated,
             success: s.success,
         })

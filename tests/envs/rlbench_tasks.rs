@@ -300,3 +300,48 @@ fn a_plug_comes_out_of_its_socket_only_when_pulled_out() {
         assert!((back[k] - start[k]).abs() < 3e-3, "{start:?} -> {back:?}");
     }
 }
+
+#[test]
+fn an_item_dropped_off_the_table_ends_the_episode_unsolved() {
+    // put_item_in_container's controller, told the container stands past
+    // the table's side edge (y = 0.35), carries the item there and lets it
+    // fall to the floor: the episode ends at once, lost, not at its limit.
+    let task = Task::PutItemInContainer;
+    let mut c = controller(task);
+    let mut env = RlbenchEnv::new(task);
+    let mut obs = env.reset(0);
+    let mut inputs = c.inputs();
+    let mut out = vec![0.0; 7];
+    let mut released = None;
+    for step in 0..task.max_steps() {
+        let mut at = 0;
+        for (name, w) in layout(task) {
+            let slot = inputs.slot(name, w).unwrap();
+            let mut o = obs[at..at + w].to_vec();
+            if name == "container_pose" {
+                o[0] = -0.3;
+                o[1] = 0.5;
+            }
+            inputs.as_mut_slice()[slot].copy_from_slice(&o);
+            at += w;
+        }
+        c.act(&inputs, &mut out).unwrap();
+        let s = env.step(&out).unwrap();
+        let item = pose(task, &s.observation, "item_pose");
+        if released.is_none() && out[6] > 0.5 && item[1] > 0.4 {
+            released = Some(step);
+        }
+        if s.lost {
+            assert!(!s.success && !s.truncated && s.reward == 0.0);
+            assert!(item[2] < -0.1, "{item:?}");
+            let after = step - released.expect("lost only after the release");
+            assert!(after <= 3, "lost {after} steps after the release");
+            assert!(matches!(env.step(&out), Err(EnvError::NotRunning)));
+            assert!(env.lost());
+            return;
+        }
+        assert!(!s.success && !s.truncated, "step {step}: {s:?}");
+        obs = s.observation;
+    }
+    panic!("the item never left the table");
+}

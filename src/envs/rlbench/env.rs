@@ -50,6 +50,9 @@ pub struct Step {
     pub success: bool,
     /// The step limit was reached unsolved.
     pub truncated: bool,
+    /// The task's object left the table (see [`RlbenchEnv::lost`]): the
+    /// episode ends unsolved, for good.
+    pub lost: bool,
 }
 
 /// One RLBench-style task on rapier.
@@ -196,6 +199,18 @@ impl RlbenchEnv {
         true
     }
 
+    /// Whether the task's object has left the table: fallen off it, or
+    /// flung out of the arm's reach. Nothing can solve the task from
+    /// there, and an object falling past the floor's edge would fall for
+    /// the rest of the episode: an exploring learner met items 7–9 m away
+    /// in 3–5 of 200 random episodes on the tasks with free objects,
+    /// inputs 30 times the workspace's size for its critics to fit.
+    pub fn lost(&self) -> bool {
+        self.setup
+            .as_ref()
+            .is_some_and(|s| scenes::lost(&self.scene, s, self.model.base))
+    }
+
     /// Whether the task is solved now.
     pub fn solved(&self) -> bool {
         self.setup
@@ -249,8 +264,9 @@ impl RlbenchEnv {
             return Err(EnvError::Diverged(self.steps));
         }
         let success = self.solved();
-        let truncated = !success && self.steps >= self.task.max_steps();
-        if success || truncated {
+        let lost = !success && self.lost();
+        let truncated = !success && !lost && self.steps >= self.task.max_steps();
+        if success || truncated || lost {
             self.running = false;
         }
         Ok(Step {
@@ -258,6 +274,7 @@ impl RlbenchEnv {
             reward: f64::from(u8::from(success)),
             success,
             truncated,
+            lost,
         })
     }
 }
@@ -312,7 +329,7 @@ pub fn run_episode(
         let s = env
             .step(&out)
             .map_err(|error| EpisodeError::Env { step, error })?;
-        if s.success || s.truncated {
+        if s.success || s.truncated || s.lost {
             return Ok(Episode {
                 success: s.success,
                 steps: env.steps(),

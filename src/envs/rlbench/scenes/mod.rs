@@ -105,6 +105,20 @@ pub(super) fn update(task: Task, scene: &mut Scene, setup: &Setup) {
     }
 }
 
+/// How far below the table top (m) the subject may go before it counts
+/// as fallen off: lower than any drawer or stand reaches.
+const BELOW_TABLE: f64 = 0.1;
+/// How far from the robot's base (m) it may go: the Panda reaches 0.855.
+const OUT_OF_REACH: f64 = 1.2;
+
+/// Whether the subject has left the table: fallen off it, or out of the
+/// reach of the robot whose base is at `base`.
+pub(super) fn lost(scene: &Scene, setup: &Setup, base: [f64; 3]) -> bool {
+    let at = scene.part_pose(setup.subject).translation.vector;
+    let base = Vector3::new(base[0], base[1], at.z);
+    at.z < -BELOW_TABLE || (at - base).norm() > OUT_OF_REACH
+}
+
 /// Whether `task` is solved (see [`Task::success_condition`]).
 pub(super) fn solved(task: Task, scene: &Scene, setup: &Setup) -> bool {
     match task.group() {
