@@ -311,17 +311,24 @@ impl TrainConfig {
     /// ```
     ///
     /// The RLBench-style tasks take RLingua's RLBench values for every
-    /// algorithm ([`RLBENCH_DEFAULTS`]):
+    /// algorithm ([`RLBENCH_DEFAULTS`]), and RLingua-plus is a bounded
+    /// residual policy there ([`RLBENCH_PLUS_DEFAULTS`]):
     ///
     /// ```
     /// use lingo::rl::config::{Algo, TrainConfig};
     /// let td3 = TrainConfig::for_env(Algo::Td3, "open_drawer").unwrap();
     /// assert_eq!(td3.td3.gamma, 0.96);
+    /// let plus = TrainConfig::for_env(Algo::RlinguaPlus, "open_drawer").unwrap();
+    /// assert!(plus.rlingua.residual_on(Algo::RlinguaPlus));
+    /// assert_eq!(plus.rlingua.residual_scale, 0.1);
     /// ```
     pub fn for_env(algo: Algo, env: &str) -> Result<Self, ConfigError> {
         let mut cfg = Self::for_algo(algo);
         if crate::envs::rlbench::Task::parse(env).is_some() {
             cfg = cfg.with_toml(RLBENCH_DEFAULTS)?;
+            if algo == Algo::RlinguaPlus {
+                cfg = cfg.with_toml(RLBENCH_PLUS_DEFAULTS)?;
+            }
         }
         match ENV_DEFAULTS.iter().find(|(name, _)| *name == env) {
             Some((_, toml)) => cfg.with_toml(toml),
@@ -444,6 +451,21 @@ pub const ENV_DEFAULTS: &[(&str, &str)] = &[
 /// are the panda_gym values already (RLingua-plus keeps its own λ_IM).
 /// No hindsight relabelling: RLBench's tasks have no goals to relabel.
 pub const RLBENCH_DEFAULTS: &str = "her = false\n[td3]\ngamma = 0.96\n[rlingua]\nanneal = 0.999999";
+
+/// RLingua-plus on the RLBench-style tasks: a residual policy on the
+/// controller, its correction bounded to ±0.1 of the action range (5 mm
+/// and 0.02 rad a step), the actor held back until step 2,000.
+///
+/// Why, measured at 10k steps, 3 seeds each (BENCHMARKS.md, "RLBench-style
+/// tasks: TD3, RLingua and RLingua-plus"): the behaviour-cloning warm start
+/// of the panda_gym tasks starts at 0.07–0.73 where the controller solves
+/// 1.00 (a 64-unit clone of nested phases loses their edges), while a
+/// residual policy starts as the controller. With sparse 0/1 rewards the
+/// critics rate few alternatives in 10k steps, and a correction of ±0.3
+/// (1.5 cm a step) followed their noise: slide_block_to_target fell to
+/// 0.2 in one seed and meat_off_grill to 0.7; ±0.1 held both at 1.00.
+pub const RLBENCH_PLUS_DEFAULTS: &str =
+    "[rlingua]\nresidual = true\nresidual_scale = 0.1\nactor_from = 2000";
 
 /// Why a training configuration cannot make a run.
 #[derive(Debug, thiserror::Error)]

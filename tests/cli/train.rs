@@ -465,3 +465,57 @@ fn an_rlbench_task_trains_with_its_controller_and_a_shield_and_evaluates() {
     let _ = std::fs::remove_dir_all(format!("{out}-dense"));
     let _ = std::fs::remove_file(&shield);
 }
+
+#[test]
+fn rlingua_plus_on_an_rlbench_task_is_a_residual_policy_on_its_controller() {
+    let dir = run_dir("rlbench-plus");
+    let out = dir.to_str().unwrap();
+    let controller = example("push_button.rhai");
+    let mut args = vec!["train", "--env", "push_button", "--algo", "rlingua-plus"];
+    args.extend(["--controller", &controller, "--warm-start", "4"]);
+    args.extend(["--warm-start-critic-updates", "20", "--dagger-rounds", "0"]);
+    args.extend(["--steps", "150", "--out", out]);
+    args.extend(SMALL);
+    let run = lingo(&args);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let meta = std::fs::read_to_string(dir.join("run.toml")).unwrap();
+    for setting in [
+        "residual = true",
+        "residual_scale = 0.1",
+        "actor_from = 2000",
+    ] {
+        assert!(meta.contains(setting), "{setting}: {meta}");
+    }
+    // The policy starts as the controller, which presses the button.
+    let first = &metrics_rows(&dir)[0];
+    assert_eq!(
+        first.split(',').nth(1),
+        Some("1"),
+        "step,success,…: {first}"
+    );
+    // A residual policy needs its base to act.
+    let eval = lingo(&["eval", "--checkpoint", out, "--episodes", "1"]);
+    assert_eq!(eval.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&eval.stderr).contains("--controller"));
+    let eval = lingo(&[
+        "eval",
+        "--checkpoint",
+        out,
+        "--controller",
+        &controller,
+        "--episodes",
+        "2",
+    ]);
+    assert_eq!(
+        eval.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&eval.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -201,10 +201,13 @@ impl RlbenchEnv {
 
     /// Whether the task's object has left the table: fallen off it, or
     /// flung out of the arm's reach. Nothing can solve the task from
-    /// there, and an object falling past the floor's edge would fall for
-    /// the rest of the episode: an exploring learner met items 7–9 m away
-    /// in 3–5 of 200 random episodes on the tasks with free objects,
-    /// inputs 30 times the workspace's size for its critics to fit.
+    /// there, and an object knocked past the floor's edge would fall for
+    /// the rest of the episode: before this check, random exploration
+    /// (`examples/rlbench_exploration.rs`) met items 7–9 m away, inputs 30
+    /// times the workspace's size for a learner's critics to fit, and the
+    /// 3–5 of 200 episodes per task with a free object whose physics
+    /// "diverged" were all such falls, caught by the speed bound. With it,
+    /// none diverge.
     pub fn lost(&self) -> bool {
         self.setup
             .as_ref()
