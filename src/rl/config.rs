@@ -463,7 +463,9 @@ pub const RLBENCH_DEFAULTS: &str = "her = false\n[td3]\ngamma = 0.96\n[rlingua]\
 /// residual policy starts as the controller. With sparse 0/1 rewards the
 /// critics rate few alternatives in 10k steps, and a correction of ±0.3
 /// (1.5 cm a step) followed their noise: slide_block_to_target fell to
-/// 0.2 in one seed and meat_off_grill to 0.7; ±0.1 held both at 1.00.
+/// 0.2 in one seed and meat_off_grill to 0.7; ±0.1 held both at 0.9–1.0
+/// (but let push_button fall to 0.8 in one seed of three, which ±0.3 did
+/// not).
 pub const RLBENCH_PLUS_DEFAULTS: &str =
     "[rlingua]\nresidual = true\nresidual_scale = 0.1\nactor_from = 2000";
 
