@@ -37,6 +37,14 @@ fn metrics_rows(dir: &Path) -> Vec<String> {
         .collect()
 }
 
+/// Every one of `settings` (TOML lines) is in the run's `run.toml`.
+fn assert_run_settings(dir: &Path, settings: &[&str]) {
+    let meta = std::fs::read_to_string(dir.join("run.toml")).unwrap();
+    for setting in settings {
+        assert!(meta.contains(setting), "{setting} not in run.toml:\n{meta}");
+    }
+}
+
 #[test]
 fn train_writes_the_run_resumes_it_and_eval_reads_it() {
     let dir = run_dir("resume");
@@ -263,14 +271,14 @@ fn resume_needs_only_the_run_and_says_which_flags_it_ignores() {
         "{}",
         String::from_utf8_lossy(&first.stderr)
     );
-    let meta = std::fs::read_to_string(dir.join("run.toml")).unwrap();
-    for setting in [
-        "batch_size = 32",
-        "learning_rate = 0.0005",
-        "buffer_size = 5000",
-    ] {
-        assert!(meta.contains(setting), "{setting} not in run.toml:\n{meta}");
-    }
+    assert_run_settings(
+        &dir,
+        &[
+            "batch_size = 32",
+            "learning_rate = 0.0005",
+            "buffer_size = 5000",
+        ],
+    );
 
     let resumed = lingo(&[
         "train",
@@ -483,14 +491,14 @@ fn rlingua_plus_on_an_rlbench_task_is_a_residual_policy_on_its_controller() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let meta = std::fs::read_to_string(dir.join("run.toml")).unwrap();
-    for setting in [
-        "residual = true",
-        "residual_scale = 0.1",
-        "actor_from = 2000",
-    ] {
-        assert!(meta.contains(setting), "{setting}: {meta}");
-    }
+    assert_run_settings(
+        &dir,
+        &[
+            "residual = true",
+            "residual_scale = 0.1",
+            "actor_from = 2000",
+        ],
+    );
     // The policy starts as the controller, which presses the button.
     let first = &metrics_rows(&dir)[0];
     assert_eq!(
