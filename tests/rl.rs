@@ -307,6 +307,44 @@ fn a_burn_in_trains_only_the_critics_until_its_step() {
 }
 
 #[test]
+fn an_anchored_residual_is_pulled_to_no_correction_on_the_actors_own_states() {
+    // No controller episodes (p_LLM 0, no warm start): R_LLM stays empty,
+    // so only the anchor gives the imitation term rows, the actor's own
+    // states, labelled by the controller.
+    let mut env = PointEnv::default();
+    let run = |anchor: bool, env: &mut PointEnv| {
+        let mut cfg = small(Algo::RlinguaPlus, 800);
+        cfg.rlingua.residual = true;
+        cfg.rlingua.residual_anchor = anchor;
+        cfg.rlingua.p_llm = 0.0;
+        cfg.rlingua.warm_start_episodes = 0;
+        cfg.rlingua.warm_start_critic_updates = 0;
+        cfg.eval_every = 400;
+        let mut t = Trainer::new(cfg, env).unwrap();
+        let mut labels = 0;
+        let mut teacher = |obs: &Observation, action: &mut [f64]| {
+            labels += 1;
+            halfway(obs, action)
+        };
+        t.run(env, Some(&mut teacher), &mut go).unwrap();
+        let last = t.history().last().unwrap().clone();
+        assert_eq!(last.llm_transitions, 0);
+        (last, labels)
+    };
+    let (free, free_calls) = run(false, &mut env);
+    let (anchored, anchored_calls) = run(true, &mut env);
+    assert!(
+        free.imitation_loss.is_nan(),
+        "no rows to imitate without it"
+    );
+    assert!(anchored.imitation_loss.is_finite());
+    // ‖correction‖² on the actor's states, each component within ±1.
+    assert!(anchored.imitation_loss < 1.0, "{}", anchored.imitation_loss);
+    // One controller call per imitation row on top of the free run's.
+    assert!(anchored_calls > free_calls);
+}
+
+#[test]
 fn a_residual_policy_is_an_rlingua_plus_switch() {
     let env = PointEnv::default();
     let mut cfg = small(Algo::Rlingua, 100);

@@ -629,6 +629,12 @@ pub struct TrainKnobs {
     /// ±SCALE per action component (default 1: only the action clip).
     #[arg(long, value_name = "SCALE")]
     pub residual_scale: Option<f32>,
+    /// rlingua-plus, with --residual: the imitation term also pulls the
+    /// correction toward zero on the actor's own states, which the
+    /// controller labels (default: on for the RLBench-style tasks, off
+    /// elsewhere).
+    #[arg(long, value_name = "BOOL")]
+    pub residual_anchor: Option<bool>,
     /// rlingua-plus: the actor is not updated before this environment
     /// step; until then only the critics learn, from the behaviour's own
     /// noisy actions (burn-in; default 0).

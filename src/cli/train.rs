@@ -124,6 +124,9 @@ fn config(
     if let Some(v) = k.residual_scale {
         r.residual_scale = v;
     }
+    if let Some(v) = k.residual_anchor {
+        r.residual_anchor = v;
+    }
     if let Some(v) = k.actor_from {
         r.actor_from = v;
     }
@@ -149,10 +152,11 @@ fn config(
             || k.imitate_successes.is_some()
             || k.residual.is_some()
             || k.residual_scale.is_some()
+            || k.residual_anchor.is_some()
             || k.actor_from.is_some()
             || k.warm_start_critic_updates.is_some())
     {
-        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes, --residual, --residual-scale, --actor-from and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
+        bail!("--llm-critics, --normalize-q, --q-filter, --q-filter-from, --clip-q, --imitation-decay, --imitate-successes, --residual, --residual-scale, --residual-anchor, --actor-from and the --warm-start options (--warm-start, --warm-start-updates, --dagger-rounds, --warm-start-critic-updates) are rlingua-plus switches; rlingua is the paper's algorithm");
     }
     cfg.validate()
         .map_err(|e| anyhow::anyhow!("invalid training settings: {e}"))?;

@@ -117,6 +117,17 @@ pub struct RlinguaConfig {
     /// action clip.
     #[serde(default = "unit_scale")]
     pub residual_scale: f32,
+    /// A residual policy's imitation term also covers the actor's own
+    /// states (R_RL), labelled by the controller: there the pull is toward
+    /// no correction, ‖actor‖². Without it the pull holds only on the
+    /// controller's states, and off them a correction the critics barely
+    /// grade drifts freely. On push_button (seed 2, 10k steps) such a
+    /// drift held the gripper's pitch 0.015 rad off, the controller's
+    /// alignment check never passed, and 2 of 10 evaluation episodes
+    /// stalled above the button; the anchored run (same seed) solves them
+    /// all. The labels cost one controller call per imitation row.
+    #[serde(default)]
+    pub residual_anchor: bool,
     /// The actor is not updated before this environment step; until then
     /// only the critics learn, from the behaviour policy's own noisy
     /// actions (Silver et al. 2018's burn-in). The warm start's critic
@@ -148,6 +159,7 @@ impl RlinguaConfig {
             imitate_successes: false,
             residual: false,
             residual_scale: 1.0,
+            residual_anchor: false,
             actor_from: 0,
         }
     }
@@ -321,6 +333,7 @@ impl TrainConfig {
     /// let plus = TrainConfig::for_env(Algo::RlinguaPlus, "open_drawer").unwrap();
     /// assert!(plus.rlingua.residual_on(Algo::RlinguaPlus));
     /// assert_eq!(plus.rlingua.residual_scale, 0.1);
+    /// assert!(plus.rlingua.residual_anchor);
     /// ```
     pub fn for_env(algo: Algo, env: &str) -> Result<Self, ConfigError> {
         let mut cfg = Self::for_algo(algo);
@@ -420,6 +433,10 @@ impl TrainConfig {
                 r.residual_scale != 1.0 && !r.residual,
                 "a residual scale needs a residual policy (--residual true)",
             ),
+            conflict(
+                r.residual_anchor && !r.residual,
+                "anchoring a residual needs a residual policy (--residual true)",
+            ),
             range(self.eval_every == 0, "eval-every", "positive"),
             range(self.gradient_steps == 0, "gradient steps", "at least 1"),
             range(self.buffer_size == 0, "the buffer size", "positive"),
@@ -454,7 +471,9 @@ pub const RLBENCH_DEFAULTS: &str = "her = false\n[td3]\ngamma = 0.96\n[rlingua]\
 
 /// RLingua-plus on the RLBench-style tasks: a residual policy on the
 /// controller, its correction bounded to ±0.1 of the action range (5 mm
-/// and 0.02 rad a step), the actor held back until step 2,000.
+/// and 0.02 rad a step), the actor held back until step 2,000, and the
+/// correction anchored at zero on the actor's own states
+/// ([`RlinguaConfig::residual_anchor`]).
 ///
 /// Why, measured at 10k steps, 3 seeds each (BENCHMARKS.md, "RLBench-style
 /// tasks: TD3, RLingua and RLingua-plus"): the behaviour-cloning warm start
@@ -464,10 +483,12 @@ pub const RLBENCH_DEFAULTS: &str = "her = false\n[td3]\ngamma = 0.96\n[rlingua]\
 /// critics rate few alternatives in 10k steps, and a correction of ±0.3
 /// (1.5 cm a step) followed their noise: slide_block_to_target fell to
 /// 0.2 in one seed and meat_off_grill to 0.7; ±0.1 held both at 0.9–1.0
-/// (but let push_button fall to 0.8 in one seed of three, which ±0.3 did
-/// not).
+/// but let push_button fall to 0.8 in one seed of three: off the
+/// controller's states nothing held the correction, and it drifted where
+/// the critics barely grade it. With the anchor, all 15 runs (5 tasks, 3
+/// seeds) stay at 1.0 at every evaluation.
 pub const RLBENCH_PLUS_DEFAULTS: &str =
-    "[rlingua]\nresidual = true\nresidual_scale = 0.1\nactor_from = 2000";
+    "[rlingua]\nresidual = true\nresidual_scale = 0.1\nactor_from = 2000\nresidual_anchor = true";
 
 /// Why a training configuration cannot make a run.
 #[derive(Debug, thiserror::Error)]
@@ -522,16 +543,19 @@ mod tests {
     }
 
     #[test]
-    fn a_residual_scale_needs_a_residual_policy_and_a_bound_in_0_1() {
+    fn a_residual_scale_and_anchor_need_a_residual_policy() {
+        let scaled = |r: &mut RlinguaConfig| r.residual_scale = 0.3;
+        let anchored = |r: &mut RlinguaConfig| r.residual_anchor = true;
+        for set in [scaled as fn(&mut RlinguaConfig), anchored] {
+            let mut cfg = TrainConfig::for_algo(Algo::RlinguaPlus);
+            set(&mut cfg.rlingua);
+            let err = cfg.validate().unwrap_err().to_string();
+            assert!(err.contains("--residual"), "{err}");
+            cfg.rlingua.residual = true;
+            assert!(cfg.validate().is_ok());
+        }
         let mut cfg = TrainConfig::for_algo(Algo::RlinguaPlus);
-        cfg.rlingua.residual_scale = 0.3;
-        assert!(cfg
-            .validate()
-            .unwrap_err()
-            .to_string()
-            .contains("--residual"));
         cfg.rlingua.residual = true;
-        assert!(cfg.validate().is_ok());
         cfg.rlingua.residual_scale = 0.0;
         assert!(cfg.validate().unwrap_err().to_string().contains("(0, 1]"));
     }

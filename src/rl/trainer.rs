@@ -697,13 +697,20 @@ impl Trainer {
             .actor_learns_at(self.cfg.algo, self.env_steps);
         let imitate = actor_learns
             && self.cfg.algo.guided()
-            && self.llm.len() + self.labels.len() > 0
+            && self.llm.len() + self.labels.len() + self.anchored_rows() > 0
             && self.cfg.rlingua.imitation > 0.0;
         if imitate {
             s.imitation.clear();
-            self.imitation_batch(b, &mut s.imitation);
+            let labelled = self.imitation_batch(b, &mut s.imitation);
             // The imitation term needs no next actions.
             self.fill_base(teacher, &mut s.imitation, &mut s.row_obs, false);
+            // The actor's own rows are labelled by the controller: their
+            // target is the base, i.e. no correction.
+            let ad = self.agent.act_dim();
+            let (act, base) = (&mut s.imitation.act, &s.imitation.base);
+            if base.len() == act.len() {
+                act[labelled * ad..].copy_from_slice(&base[labelled * ad..]);
+            }
         }
         let r = &self.cfg.rlingua;
         let batch = &mut s.batch;
@@ -774,25 +781,41 @@ impl Trainer {
         true
     }
 
-    /// An imitation batch of `n` rows appended to `out`: the controller's
-    /// own transitions (R_LLM) and the DAgger labels, in proportion to
-    /// their sizes. No relabelling: the controller's action answers the
-    /// real goal.
-    fn imitation_batch(&mut self, n: usize, out: &mut Batch) {
-        let (n_llm, n_labels) = (self.llm.len(), self.labels.len());
-        let from_labels = if n_labels == 0 {
-            0
+    /// R_RL's rows the imitation term covers: all of them for an anchored
+    /// residual policy ([`RlinguaConfig::residual_anchor`](crate::rl::config::RlinguaConfig::residual_anchor)), else none.
+    fn anchored_rows(&self) -> usize {
+        let r = &self.cfg.rlingua;
+        if r.residual_on(self.cfg.algo) && r.residual_anchor {
+            self.rl.len()
         } else {
-            (n as f64 * n_labels as f64 / (n_llm + n_labels) as f64).round() as usize
-        };
-        if n > from_labels {
-            self.llm
-                .sample_into(n - from_labels, &mut self.rng, None, out);
+            0
+        }
+    }
+
+    /// An imitation batch of about `n` rows appended to `out`: the
+    /// controller's own transitions (R_LLM), the DAgger labels and, for an
+    /// anchored residual policy, R_RL's states last, in proportion to
+    /// their sizes. No relabelling: the controller's action answers the
+    /// real goal. Returns how many rows carry their own labels (the ones
+    /// before R_RL's, whose actions the caller replaces).
+    fn imitation_batch(&mut self, n: usize, out: &mut Batch) -> usize {
+        let sizes = [self.llm.len(), self.labels.len(), self.anchored_rows()];
+        let total = sizes.iter().sum::<usize>().max(1) as f64;
+        let share = |k: usize| (n as f64 * sizes[k] as f64 / total).round() as usize;
+        let (from_labels, from_rl) = (share(1), share(2));
+        let from_llm = n.saturating_sub(from_labels + from_rl);
+        if from_llm > 0 && sizes[0] > 0 {
+            self.llm.sample_into(from_llm, &mut self.rng, None, out);
         }
         if from_labels > 0 {
             self.labels
                 .sample_into(from_labels, &mut self.rng, None, out);
         }
+        let labelled = out.n;
+        if from_rl > 0 {
+            self.rl.sample_into(from_rl, &mut self.rng, None, out);
+        }
+        labelled
     }
 
     fn eval_point<E: Env>(

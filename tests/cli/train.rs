@@ -497,6 +497,7 @@ fn rlingua_plus_on_an_rlbench_task_is_a_residual_policy_on_its_controller() {
             "residual = true",
             "residual_scale = 0.1",
             "actor_from = 2000",
+            "residual_anchor = true",
         ],
     );
     // The policy starts as the controller, which presses the button.
