@@ -736,6 +736,12 @@ pub enum Experiment {
         /// Where the runs, plot and table go.
         #[arg(long)]
         out: PathBuf,
+        /// Train nothing: build the table and plot from the runs' own
+        /// `metrics.csv` in --out. For runs made one at a time with `lingo
+        /// train` (on other machines, or by another lingo version, whose
+        /// checkpoints this one cannot resume); a missing run is an error.
+        #[arg(long)]
+        report: bool,
         #[command(flatten)]
         knobs: TrainKnobs,
     },

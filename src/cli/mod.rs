@@ -167,6 +167,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             steps,
             algos,
             out,
+            report,
             knobs,
         }) => train::sample_efficiency(&train::Experiment {
             env: &env,
@@ -175,6 +176,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             steps,
             algos: &algos,
             out: &out,
+            report,
             knobs: &knobs,
         }),
         Command::Mpc {

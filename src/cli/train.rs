@@ -616,6 +616,8 @@ pub struct Experiment<'a> {
     pub steps: u64,
     pub algos: &'a [AlgoArg],
     pub out: &'a Path,
+    /// Read the runs' curves back instead of training.
+    pub report: bool,
     pub knobs: &'a TrainKnobs,
 }
 
@@ -633,26 +635,11 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
     );
     let algos: Vec<Algo> = x.algos.iter().map(|&a| a.into()).collect();
     let specs = experiment::runs(x.out, &algos, x.seeds);
-    let curves = experiment::run_all(
-        &specs,
-        x.steps,
-        &mut env,
-        Some(controller.as_mut()),
-        |spec| {
-            let cfg = config(task, spec.algo, x.steps, spec.seed, x.knobs)?;
-            write_meta(&spec.dir, task, spec.algo, false, &cfg)?;
-            Ok(cfg)
-        },
-        |spec, t, env, teacher| {
-            eprintln!(
-                "{} seed {} → {}",
-                spec.algo.name(),
-                spec.seed,
-                spec.dir.display()
-            );
-            run_one(t, env, teacher, None, &spec.dir, false)
-        },
-    )?;
+    let curves = if x.report {
+        Some(read_curves(&specs)?)
+    } else {
+        train_all(x, task, &specs, &mut env, controller.as_mut())?
+    };
     let Some(curves) = curves else {
         println!("interrupted; run the same command again to continue");
         return Ok(ExitCode::from(super::interrupt::EXIT));
@@ -708,6 +695,74 @@ pub fn sample_efficiency(x: &Experiment) -> Result<ExitCode> {
         x.out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Train (or resume) every run of the experiment; None when interrupted.
+fn train_all(
+    x: &Experiment,
+    task: TrainTask,
+    specs: &[experiment::RunSpec],
+    env: &mut TrainEnv,
+    controller: &mut dyn Teacher,
+) -> Result<Option<experiment::Curves>> {
+    experiment::run_all(
+        specs,
+        x.steps,
+        env,
+        Some(controller),
+        |spec| {
+            let cfg = config(task, spec.algo, x.steps, spec.seed, x.knobs)?;
+            write_meta(&spec.dir, task, spec.algo, false, &cfg)?;
+            Ok(cfg)
+        },
+        |spec, t, env, teacher| {
+            eprintln!(
+                "{} seed {} → {}",
+                spec.algo.name(),
+                spec.seed,
+                spec.dir.display()
+            );
+            run_one(t, env, teacher, None, &spec.dir, false)
+        },
+    )
+}
+
+/// Each run's (step, success) curve from its `metrics.csv`, grouped by
+/// algorithm in run order as training would return them.
+fn read_curves(specs: &[experiment::RunSpec]) -> Result<experiment::Curves> {
+    let mut curves: experiment::Curves = Vec::new();
+    for spec in specs {
+        let path = spec.dir.join("metrics.csv");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("--report reads every run's {}", path.display()))?;
+        let curve = curve_of(&text).with_context(|| format!("reading {}", path.display()))?;
+        experiment::add_curve(&mut curves, spec.algo, curve);
+    }
+    Ok(curves)
+}
+
+/// The step and success columns of a `metrics.csv` ([`COLUMNS`]).
+fn curve_of(text: &str) -> Result<experiment::Curve> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| anyhow::anyhow!("no {name} column"))
+    };
+    let (step, success) = (column("step")?, column("success")?);
+    lines
+        .enumerate()
+        .map(|(k, line)| {
+            let cells: Vec<&str> = line.split(',').collect();
+            let cell = |c: usize| cells.get(c).copied().unwrap_or_default();
+            match (cell(step).parse(), cell(success).parse()) {
+                (Ok(s), Ok(v)) => Ok((s, v)),
+                _ => bail!("row {}: not a step and a success rate: {line}", k + 1),
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

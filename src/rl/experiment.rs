@@ -95,12 +95,18 @@ pub fn run_all<En: Env, Er: From<RlError>>(
             return Ok(None);
         }
         let curve: Curve = t.history().iter().map(|p| (p.step, p.success)).collect();
-        match curves.last_mut() {
-            Some((name, runs)) if name == spec.algo.name() => runs.push(curve),
-            _ => curves.push((spec.algo.name().to_string(), vec![curve])),
-        }
+        add_curve(&mut curves, spec.algo, curve);
     }
     Ok(Some(curves))
+}
+
+/// File `curve` under `algo`: with the previous run's when it is the same
+/// algorithm's (runs come grouped, as [`runs`] lists them).
+pub fn add_curve(curves: &mut Curves, algo: Algo, curve: Curve) {
+    match curves.last_mut() {
+        Some((name, runs)) if name == algo.name() => runs.push(curve),
+        _ => curves.push((algo.name().to_string(), vec![curve])),
+    }
 }
 
 /// A table column: its step and one success rate per run.

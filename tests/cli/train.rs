@@ -528,3 +528,54 @@ fn rlingua_plus_on_an_rlbench_task_is_a_residual_policy_on_its_controller() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_sample_efficiency_report_reads_runs_trained_one_at_a_time() {
+    let dir = run_dir("report");
+    let run = dir.join("td3-seed0");
+    let mut args = vec!["train", "--env", "push_button", "--algo", "td3"];
+    args.extend(["--steps", "200", "--out", run.to_str().unwrap()]);
+    args.extend(SMALL);
+    let trained = lingo(&args);
+    assert_eq!(
+        trained.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&trained.stderr)
+    );
+    let controller = example("push_button.rhai");
+    let report = |seeds: &str| {
+        let mut args = vec!["experiment", "sample-efficiency", "--env", "push_button"];
+        args.extend(["--controller", &controller, "--algos", "td3"]);
+        args.extend(["--seeds", seeds, "--steps", "200", "--report"]);
+        args.extend(["--out", dir.to_str().unwrap()]);
+        args.extend(SMALL);
+        lingo(&args)
+    };
+    let done = report("1");
+    assert_eq!(
+        done.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    let table = std::fs::read_to_string(dir.join("table.md")).unwrap();
+    let evaluations = metrics_rows(&run).len();
+    assert!(table.contains("td3"), "{table}");
+    assert!(evaluations >= 2, "one row per evaluation: {evaluations}");
+    assert!(dir.join("sample_efficiency.png").is_file());
+    // Nothing was trained: the run is as `lingo train` left it.
+    assert_eq!(metrics_rows(&run).len(), evaluations);
+    assert!(!dir.join("td3-seed1").exists());
+
+    // A seed with no run is named, not trained.
+    let missing = report("2");
+    assert_eq!(missing.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert!(
+        stderr.contains("td3-seed1") && stderr.contains("metrics.csv"),
+        "{stderr}"
+    );
+    assert!(!dir.join("td3-seed1").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
