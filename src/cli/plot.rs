@@ -286,7 +286,7 @@ pub fn draw_time_series(path: &Path, title: &str, x: &XAxis, panels: &[Panel]) -
             mesh.draw().map_err(|e| anyhow!("{e}"))?;
         }
         for (i, (name, pts)) in panel.series.iter().enumerate() {
-            draw_line(&mut chart, i, name, pts.iter().copied(), false)?;
+            draw_line(&mut chart, (i, 2), name, pts.iter().copied(), false)?;
         }
         if labelled {
             for (i, (name, _)) in panel.series.iter().enumerate() {
@@ -353,7 +353,11 @@ pub fn draw_bands(path: &Path, title: &str, x_desc: &str, bands: &[Band]) -> Res
             )))
             .map_err(|e| anyhow!("{e}"))?;
         let mean = band.points.iter().map(|p| (p.0, p.1));
-        draw_line(&mut chart, i, &band.name, mean, labelled)?;
+        // Curves often coincide (every run at 1.0, or at 0.0): each one is
+        // drawn 3 px narrower than the one before, so those beneath still
+        // show as a margin around those above.
+        let width = 2 + 3 * (bands.len() - 1 - i) as u32;
+        draw_line(&mut chart, (i, width), &band.name, mean, labelled)?;
     }
     if labelled {
         draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
@@ -366,11 +370,11 @@ pub fn draw_bands(path: &Path, title: &str, x_desc: &str, bands: &[Band]) -> Res
 type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Series `index`'s line in its palette colour, with a legend entry when
-/// the plot has labels; non-finite points are left out.
+/// Series `index`'s line in its palette colour, `width` pixels wide, with
+/// a legend entry when the plot has labels; non-finite points are left out.
 fn draw_line(
     chart: &mut Chart,
-    index: usize,
+    (index, width): (usize, u32),
     name: &str,
     points: impl Iterator<Item = (f64, f64)>,
     labelled: bool,
@@ -380,11 +384,11 @@ fn draw_line(
     // to the chart's edge.
     let points = points.filter(|(x, y)| x.is_finite() && y.is_finite());
     let series = chart
-        .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+        .draw_series(LineSeries::new(points, colour.stroke_width(width)))
         .map_err(|e| anyhow!("{e}"))?;
     if labelled {
         series.label(name).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+            PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(width))
         });
     }
     Ok(())
