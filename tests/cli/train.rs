@@ -2,10 +2,10 @@
 //! them: files written, resume, refusal to overwrite, Ctrl-C.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use super::support::{lingo, repo};
+use super::support::{lingo, repo, text};
 
 fn example(name: &str) -> String {
     repo(&format!("examples/controllers/{name}"))
@@ -35,6 +35,11 @@ fn metrics_rows(dir: &Path) -> Vec<String> {
         .skip(1)
         .map(String::from)
         .collect()
+}
+
+/// The command exited 0; its stderr otherwise.
+fn assert_succeeded(run: &Output) {
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
 }
 
 /// Every one of `settings` (TOML lines) is in the run's `run.toml`.
@@ -485,12 +490,7 @@ fn rlingua_plus_on_an_rlbench_task_is_a_residual_policy_on_its_controller() {
     args.extend(["--steps", "150", "--out", out]);
     args.extend(SMALL);
     let run = lingo(&args);
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_succeeded(&run);
     assert_run_settings(
         &dir,
         &[
@@ -520,12 +520,7 @@ fn rlingua_plus_on_an_rlbench_task_is_a_residual_policy_on_its_controller() {
         "--episodes",
         "2",
     ]);
-    assert_eq!(
-        eval.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&eval.stderr)
-    );
+    assert_succeeded(&eval);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -537,12 +532,7 @@ fn the_sample_efficiency_report_reads_runs_trained_one_at_a_time() {
     args.extend(["--steps", "200", "--out", run.to_str().unwrap()]);
     args.extend(SMALL);
     let trained = lingo(&args);
-    assert_eq!(
-        trained.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&trained.stderr)
-    );
+    assert_succeeded(&trained);
     let controller = example("push_button.rhai");
     let report = |seeds: &str| {
         let mut args = vec!["experiment", "sample-efficiency", "--env", "push_button"];
@@ -553,12 +543,7 @@ fn the_sample_efficiency_report_reads_runs_trained_one_at_a_time() {
         lingo(&args)
     };
     let done = report("1");
-    assert_eq!(
-        done.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&done.stderr)
-    );
+    assert_succeeded(&done);
     let table = std::fs::read_to_string(dir.join("table.md")).unwrap();
     let evaluations = metrics_rows(&run).len();
     assert!(table.contains("td3"), "{table}");
