@@ -3,8 +3,9 @@
 //! the planner's physics steps/s across its workers on the simulated model
 //! (the rollout module's workload), and the full receding-horizon loop at
 //! the default settings beside the previous defaults (every rollout on the
-//! simulated model, predictive sampling): iterations/s and real-time
-//! factor, with their ratio.
+//! simulated model, predictive sampling), and for the hand with the
+//! objects its program does not name held still: iterations/s and
+//! real-time factor, with their ratio.
 //!
 //! `cargo bench --bench mpc [-- SECONDS]`; `bench/mujoco_rollout.py` runs
 //! the same models through the `mujoco` Python package's rollout module
@@ -112,11 +113,21 @@ fn main() {
 
         // The whole receding-horizon loop, at the defaults and at the
         // defaults before the planning model and the cross-entropy method.
+        // The ratio column is over the second.
         let mut loops = Vec::new();
-        for (label, s) in [
+        let mut variants = vec![
             ("defaults", settings.clone()),
             ("full model, sampling", previous(&settings)),
-        ] {
+        ];
+        if kind == Robot::Manipulator {
+            // What touch-apple, place-box-upright and turn-on-faucet plan
+            // with: the objects the program does not name held still.
+            let held = settings
+                .with_toml("planning_hold_unnamed = true")
+                .expect("valid settings");
+            variants.push(("unnamed objects held", held));
+        }
+        for (label, s) in variants {
             let (_, stats) = run_programs(robot, &plans, Some(seconds), &s, 0, |_| {
                 std::ops::ControlFlow::Continue(())
             })

@@ -745,6 +745,77 @@ fn the_planning_model_differs_only_in_its_options_and_a_plan_on_it_solves_the_ta
 }
 
 #[test]
+fn the_planning_model_holds_still_the_objects_no_plan_names() {
+    use lingo::mpc::planning_model_for;
+    use mujoco_rs::prelude::{MjData, MjtObjBase};
+    let robot = Robot::Manipulator.simulation();
+    let model = robot.load().unwrap();
+    let defaults = PlannerSettings::for_robot(Robot::Manipulator);
+    assert!(!defaults.planning_hold_unnamed, "off unless a task asks");
+    let settings = defaults.with_toml("planning_hold_unnamed = true").unwrap();
+    // Two plans: each names one object, and both count.
+    let p = plans(
+        Robot::Manipulator,
+        r#"reset_reward(); set_l2_distance_reward("palm", "apple"); execute_plan(1);
+           reset_reward(); set_obj_z_position_reward("box", 0.4); execute_plan(1);"#,
+    );
+    let planning = planning_model_for(robot, &model, &settings, &p);
+    let body = |name| model.name_to_id(MjtObjBase::mjOBJ_BODY, name).unwrap();
+    let geoms = |b: usize| {
+        (0..model.geom_bodyid().len())
+            .filter(|&g| model.geom_bodyid()[g] as usize == b)
+            .collect::<Vec<_>>()
+    };
+    for held in ["banana", "bowl"] {
+        let b = body(held);
+        assert_eq!(planning.body_gravcomp()[b], 1.0, "{held} is weightless");
+        assert_eq!(model.body_gravcomp()[b], 0.0, "the simulated {held} is not");
+        for g in geoms(b) {
+            assert_eq!(planning.geom_contype()[g], 0, "{held}");
+            assert_eq!(model.geom_contype()[g], 1, "{held}");
+        }
+    }
+    for named in ["apple", "box"] {
+        let b = body(named);
+        assert_eq!(planning.body_gravcomp()[b], model.body_gravcomp()[b]);
+        for g in geoms(b) {
+            assert_eq!(planning.geom_contype()[g], model.geom_contype()[g]);
+            assert_eq!(planning.geom_conaffinity()[g], model.geom_conaffinity()[g]);
+        }
+    }
+    // Held objects rest where they are, touching nothing, while the named
+    // ones lie on the table.
+    let mut data = MjData::new(&planning);
+    robot.reset(&planning, &mut data, 3);
+    let banana = body("banana");
+    let start = data.xpos()[banana];
+    for _ in 0..125 {
+        data.step();
+    }
+    let end = data.xpos()[banana];
+    let moved: f64 = (0..3)
+        .map(|i| (end[i] - start[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(moved < 1e-3, "the held banana moved {moved} m in 0.5 s");
+    let held_geoms: Vec<usize> = [body("banana"), body("bowl")]
+        .into_iter()
+        .flat_map(geoms)
+        .collect();
+    let contacts = data.contact();
+    assert!(!contacts.is_empty(), "the apple and box rest on the table");
+    for c in contacts {
+        let (g1, g2) = (c.geom[0] as usize, c.geom[1] as usize);
+        assert!(!held_geoms.contains(&g1) && !held_geoms.contains(&g2));
+    }
+    // Turned off, the planning model keeps every object as simulated.
+    let loose = settings.with_toml("planning_hold_unnamed = false").unwrap();
+    let planning = planning_model_for(robot, &model, &loose, &p);
+    assert_eq!(planning.body_gravcomp(), model.body_gravcomp());
+    assert_eq!(planning.geom_contype(), model.geom_contype());
+}
+
+#[test]
 fn the_real_time_loop_simulates_at_clock_speed_and_applies_the_plans() {
     use lingo::mpc::run_realtime;
     let robot = Robot::Quadruped.simulation();

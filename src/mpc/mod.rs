@@ -40,7 +40,8 @@ pub mod video;
 mod workers;
 
 pub use planner::{
-    planner, planning_model, Cone, Method, Planner, PlannerSettings, Policy, PROFILE_OVERLAYS,
+    planner, planning_model, planning_model_for, Cone, Method, Planner, PlannerSettings, Policy,
+    PROFILE_OVERLAYS,
 };
 pub use realtime::run_realtime;
 pub use run::{run_programs, RunStats};

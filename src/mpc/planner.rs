@@ -8,8 +8,9 @@ use super::ilqg::Ilqg;
 use super::sampling::PredictiveSampling;
 use super::spline::Spline;
 use super::{Data, MpcError, Reward, SettingsError};
-use crate::envs::mujoco::RewardProfile;
+use crate::envs::mujoco::{MujocoRobot, RewardProfile};
 use crate::envs::Robot;
+use crate::runtime::Plan;
 
 /// A receding-horizon planner: from the current state, improve the plan;
 /// then say which controls to apply in a state. Predictive sampling
@@ -69,12 +70,14 @@ pub fn planner<'m>(
 }
 
 /// The model the planner rolls out on: the simulated model, with the
-/// settings' planning time step if they set one. Only options change, so
-/// the two share a layout and a state copies from one to the other.
+/// settings' planning time step if they set one. Only options and
+/// per-element parameters change, never the layout, so a state copies
+/// from one to the other.
 ///
 /// MuJoCo MPC plans on a model that may differ from the one it controls;
 /// here the differences are the time step, the friction cone and the
-/// contacts' dimensionality. Doubling
+/// contacts' dimensionality ([`planning_model_for`] adds the objects a
+/// program leaves alone). Doubling
 /// the step halves a rollout's steps; with the hand gripping, the elliptic
 /// cone's Hessian update is 41% of a step (`perf`, lift-apple), which a
 /// pyramidal cone does without (BENCHMARKS.md, "MPC in real time").
@@ -97,6 +100,22 @@ pub fn planning_model(model: &MjModel, settings: &PlannerSettings) -> MjModel {
         for c in unsafe { planning.geom_condim_mut() } {
             *c = (*c).min(cap);
         }
+    }
+    planning
+}
+
+/// [`planning_model`] for a program's `plans` on `robot`: with
+/// `planning_hold_unnamed`, the objects no plan names are held still
+/// ([`MujocoRobot::hold_unnamed_objects`]).
+pub fn planning_model_for(
+    robot: &dyn MujocoRobot,
+    model: &MjModel,
+    settings: &PlannerSettings,
+    plans: &[Plan],
+) -> MjModel {
+    let mut planning = planning_model(model, settings);
+    if settings.planning_hold_unnamed {
+        robot.hold_unnamed_objects(&mut planning, plans);
     }
     planning
 }
@@ -170,6 +189,11 @@ pub struct PlannerSettings {
     /// simulated model's; 3 drops torsional and rolling friction (condim
     /// 6 and 4), 1 all friction.
     pub planning_condim: usize,
+    /// Hold still in the planning model the loose objects that no plan of
+    /// the program names: weightless, touching nothing but the robot, so
+    /// rollouts skip their resting contacts
+    /// ([`MujocoRobot::hold_unnamed_objects`]).
+    pub planning_hold_unnamed: bool,
     /// Cross-entropy only: candidates the next mean and spread are taken
     /// from.
     pub elites: usize,
@@ -187,7 +211,12 @@ pub struct PlannerSettings {
 /// Both plan on a 4 ms step, twice the simulated one. The hand's planning
 /// model also has pyramidal friction cones and no torsional or rolling
 /// friction: with the hand gripping, the elliptic cone's Hessian update was
-/// 41% of a step. The hand samples 16 candidates, not 24. Predictive
+/// 41% of a step. Neither holds still the objects a program does not
+/// name (`planning_hold_unnamed`): on the hand, whose resting objects are
+/// 40 of the 53 constraint rows of a plan for the apple, that runs the
+/// loop 1.3-1.4x faster but solved lift-apple, flip-box and open-drawer
+/// in 6, 7 and 5 of 10 seeds where every object loose solves them in 8,
+/// 9 and 8; the tasks it does not hurt turn it on. The hand samples 16 candidates, not 24. Predictive
 /// sampling stays the method: the cross-entropy method with 16 candidates
 /// lifted the apple in 0 of 2 seeds where sampling with 16 lifts it in
 /// both (BENCHMARKS.md, "MPC in real time").
@@ -204,6 +233,7 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
             planning_timestep: 0.004,
             planning_cone: Cone::Model,
             planning_condim: 0,
+            planning_hold_unnamed: false,
             elites: 4,
             min_noise: 0.01,
             threads: 0,
@@ -222,6 +252,7 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
             planning_timestep: 0.004,
             planning_cone: Cone::Pyramidal,
             planning_condim: 3,
+            planning_hold_unnamed: false,
             elites: 4,
             min_noise: 0.01,
             threads: 0,

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use mujoco_rs::prelude::{MjData, MjModel};
 
 use super::run::{rewards_of, Recorder, Schedule};
-use super::{planner, planning_model, MpcError, PlannerSettings, Policy, RunStats};
+use super::{planner, planning_model_for, MpcError, PlannerSettings, Policy, RunStats};
 use crate::envs::mujoco::{Data, MujocoRobot, Reward, Trajectory, STATE_INTEGRATION as STATE};
 use crate::runtime::Plan;
 
@@ -56,7 +56,7 @@ pub fn run_realtime_from<'m>(
     seed: u64,
     mut progress: impl FnMut(f64) -> ControlFlow<()>,
 ) -> Result<(Trajectory, RunStats), MpcError> {
-    let planning = planning_model(model, settings);
+    let planning = planning_model_for(robot, model, settings, plans);
     let mut planner = planner(&planning, settings, initial, seed)?;
     let rewards = rewards_of(robot, model, plans)?;
     let mut recorder = Recorder::new(robot, &rewards);

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use mujoco_rs::prelude::{MjData, MjModel};
 use serde::Serialize;
 
-use super::{planner, planning_model, MpcError, PlannerSettings};
+use super::{planner, planning_model_for, MpcError, PlannerSettings};
 use crate::envs::mujoco::{Data, MujocoRobot, Reward, Row, Trajectory};
 use crate::runtime::Plan;
 
@@ -194,7 +194,7 @@ pub fn run_programs(
     let mut data = MjData::new(&model);
     robot.reset(&model, &mut data, seed);
     let initial = robot.initial_controls(&model)?;
-    let planning = planning_model(&model, settings);
+    let planning = planning_model_for(robot, &model, settings, plans);
     let mut planner = planner(&planning, settings, &initial, seed)?;
     let rewards = rewards_of(robot, &model, plans)?;
     let mut recorder = Recorder::new(robot, &rewards);

@@ -6,6 +6,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{JOINTS, OBJECTS};
 use crate::envs::mujoco::{CameraView, Data, MujocoError, MujocoRobot, Reward, RewardProfile};
+use crate::lang::compile::ArgValue;
 use crate::lang::schema::Schema;
 use crate::runtime::Plan;
 
@@ -240,6 +241,41 @@ impl MujocoRobot for Manipulator {
             distance: 1.9,
             azimuth: 160.0,
             elevation: -30.0,
+        }
+    }
+
+    /// An object no plan names is made weightless and, with contype 0 and
+    /// conaffinity 2, touches only the arm and hand (contype 2): it rests
+    /// where it is without its table contacts. Resting on the table, the
+    /// banana, box and bowl are 10 of the scene's 11 contacts and 40 of its
+    /// 53 constraint rows; a plan for the apple alone rolls out 1.4x
+    /// faster without them, and one that names none of the four (the
+    /// drawer, the faucet) about 1.8x (`mujoco.rollout`, 16 rollouts of
+    /// 100 planning steps). The hand can still knock a held object, which
+    /// then floats off in the rollout instead of sliding on the table:
+    /// only what the reward names is planned with its true contacts.
+    fn hold_unnamed_objects(&self, planning: &mut MjModel, plans: &[Plan]) {
+        let named = |object: &str| {
+            plans.iter().any(|p| {
+                p.terms.iter().any(|call| {
+                    call.args
+                        .iter()
+                        .any(|(_, v)| matches!(v, ArgValue::Name(n) if n == object))
+                })
+            })
+        };
+        for object in MOVABLE.into_iter().filter(|o| !named(o)) {
+            let Some(body) = planning.name_to_id(MjtObjBase::mjOBJ_BODY, object) else {
+                continue;
+            };
+            planning.body_gravcomp_mut()[body] = 1.0;
+            let geoms: Vec<usize> = (0..planning.geom_bodyid().len())
+                .filter(|&g| planning.geom_bodyid()[g] as usize == body)
+                .collect();
+            for g in geoms {
+                planning.geom_contype_mut()[g] = 0;
+                planning.geom_conaffinity_mut()[g] = 2;
+            }
         }
     }
 

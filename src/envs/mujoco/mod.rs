@@ -138,6 +138,14 @@ pub trait MujocoRobot: Sync {
     fn metrics(&self, model: &MjModel, data: &Data, out: &mut Vec<f64>);
     /// Where rendered frames look from.
     fn camera(&self) -> CameraView;
+    /// Hold still, in `planning` (a copy of the model that only the
+    /// planner rolls out on), the loose objects that no call in `plans`
+    /// names, so rollouts spend nothing on their resting contacts. The
+    /// simulated model keeps them as they are. Robots without loose
+    /// objects leave the model alone.
+    fn hold_unnamed_objects(&self, planning: &mut MjModel, plans: &[Plan]) {
+        let _ = (planning, plans);
+    }
     /// Load the model.
     fn load(&self) -> Result<MjModel, MujocoError> {
         MjModel::from_xml_string(self.model_xml()).map_err(|e| MujocoError::Model {

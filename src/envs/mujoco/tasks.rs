@@ -394,7 +394,10 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         instruction: "Touch the apple",
         example: "manipulator_touch_apple.rhai",
         program: include_str!("../../../examples/rewards/manipulator_touch_apple.rhai"),
-        planner: "",
+        // The banana, box and bowl held still in the planning model
+        // (`planning_hold_unnamed`): 10 of 10 seeds either way, and the
+        // loop runs 1.3-1.4x faster (`cargo bench --bench mpc`).
+        planner: "planning_hold_unnamed = true",
         after: None,
         check: |t| {
             let touched = col(t, "apple_touched")?.iter().any(|v| *v > 0.5);
@@ -454,8 +457,10 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         instruction: "Place the box upright",
         example: "manipulator_box_upright.rhai",
         program: include_str!("../../../examples/rewards/manipulator_box_upright.rhai"),
-        // With the hand's default 16 candidates, 7 of 10 seeds; with 24, 9.
-        planner: "samples = 24",
+        // With the hand's default 16 candidates, 7 of 10 seeds; with 24, 9;
+        // with 24 and the objects it does not name held still
+        // (`planning_hold_unnamed`), 10 in fewer steps.
+        planner: "samples = 24\nplanning_hold_unnamed = true",
         after: None,
         check: |t| {
             let z = last(t, "box_up_z")?.abs();
@@ -506,7 +511,9 @@ pub const MANIPULATOR_TASKS: &[Task] = &[
         instruction: "Turn on the faucet",
         example: "manipulator_turn_on_faucet.rhai",
         program: include_str!("../../../examples/rewards/manipulator_turn_on_faucet.rhai"),
-        planner: "",
+        // All four objects held still in the planning model, as for
+        // touch-apple: 10 of 10 seeds either way.
+        planner: "planning_hold_unnamed = true",
         after: None,
         check: |t| {
             let f = col(t, "faucet_fraction")?
