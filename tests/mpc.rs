@@ -858,6 +858,18 @@ fn the_real_time_loop_simulates_at_clock_speed_and_applies_the_plans() {
         stats.simulated
     );
     assert!(traj.rows.last().unwrap().time < 0.3);
+
+    // Planning from the latest state as it is, without the lookahead:
+    // the same loop.
+    assert!(settings.realtime_lookahead, "on by default");
+    let ahead = settings.with_toml("realtime_lookahead = false").unwrap();
+    let (traj, stats) = run_realtime(robot, &p, None, &ahead, 2, |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert!(!stats.stopped && (stats.simulated - 0.8).abs() < 0.01);
+    assert!(stats.iterations >= 1);
+    assert_eq!(traj.rows.last().unwrap().plan, 1);
 }
 
 /// One real-time run of `p` from `data`'s state.

@@ -194,6 +194,14 @@ pub struct PlannerSettings {
     /// rollouts skip their resting contacts
     /// ([`MujocoRobot::hold_unnamed_objects`]).
     pub planning_hold_unnamed: bool,
+    /// Real-time mode only: start each iteration from the latest state
+    /// advanced, under the latest plan, by the wall time the previous
+    /// iteration took, so that a plan is made for the state it will be
+    /// applied in rather than the one it was started from. On for both
+    /// robots: stand-on-hind-legs went from 5 to 9 of 10 seeds with it,
+    /// spin-with-lifted-paws 3 to 5, lift-apple 0 to 2, open-drawer 1 to 3
+    /// (BENCHMARKS.md, "MPC in real time").
+    pub realtime_lookahead: bool,
     /// Cross-entropy only: candidates the next mean and spread are taken
     /// from.
     pub elites: usize,
@@ -234,6 +242,7 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
             planning_cone: Cone::Model,
             planning_condim: 0,
             planning_hold_unnamed: false,
+            realtime_lookahead: true,
             elites: 4,
             min_noise: 0.01,
             threads: 0,
@@ -253,6 +262,7 @@ pub const ROBOT_DEFAULTS: [(Robot, PlannerSettings); 2] = [
             planning_cone: Cone::Pyramidal,
             planning_condim: 3,
             planning_hold_unnamed: false,
+            realtime_lookahead: true,
             elites: 4,
             min_noise: 0.01,
             threads: 0,

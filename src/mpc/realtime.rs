@@ -79,6 +79,9 @@ pub fn run_realtime_from<'m>(
         let planning_thread = scope.spawn(|| -> Result<(u64, u64), MpcError> {
             let mut state = MjData::new(model);
             let mut iterations = 0;
+            let mut lookahead = settings
+                .realtime_lookahead
+                .then(|| Lookahead::new(model, initial));
             let result = loop {
                 if done.load(Ordering::Relaxed) {
                     break Ok(());
@@ -89,11 +92,18 @@ pub fn run_realtime_from<'m>(
                         break Err(MpcError::WorkerStopped);
                     }
                 }
+                if let Some(l) = &mut lookahead {
+                    l.advance(&mut state);
+                }
                 let index = schedule.at(state.time() - t0);
+                let began = Instant::now();
                 if let Err(e) = planner.iterate(&state, &rewards[index]) {
                     break Err(e);
                 }
                 iterations += 1;
+                if let Some(l) = &mut lookahead {
+                    l.planned(planner.policy(), began.elapsed());
+                }
                 *policy.lock().unwrap_or_else(|e| e.into_inner()) = Some(planner.policy());
             };
             // The simulation thread stops at once when planning fails.
@@ -131,6 +141,46 @@ pub fn run_realtime_from<'m>(
     stats.simulated = data.time() - t0;
     stats.wall = start.elapsed();
     Ok((recorder.finish(), stats))
+}
+
+/// Where the simulation will be when the plan being made arrives: the
+/// latest state stepped on the simulated model, under the latest plan,
+/// for as long as the last iteration took. A plan starts from a state one
+/// iteration old (67 ms with the hand's 24 candidates on two cores), and a
+/// grip is won or lost in that time.
+struct Lookahead<'p> {
+    /// The plan the simulation is applying, and how long it took to make.
+    last: Option<(Box<dyn Policy + 'p>, Duration)>,
+    dt: f64,
+    u: Vec<f64>,
+}
+
+impl<'p> Lookahead<'p> {
+    fn new(model: &MjModel, initial: &[f64]) -> Self {
+        Self {
+            last: None,
+            dt: model.opt().timestep,
+            u: initial.to_vec(),
+        }
+    }
+
+    fn planned(&mut self, policy: Box<dyn Policy + 'p>, took: Duration) {
+        self.last = Some((policy, took));
+    }
+
+    /// Step `state` forward by the last iteration's duration (nothing
+    /// before the first plan, when the simulation holds its controls).
+    fn advance(&mut self, state: &mut Data) {
+        let Some((policy, took)) = &self.last else {
+            return;
+        };
+        let steps = (took.as_secs_f64() / self.dt).round() as usize;
+        for _ in 0..steps {
+            policy.action(state, &mut self.u);
+            state.ctrl_mut().copy_from_slice(&self.u);
+            state.step();
+        }
+    }
 }
 
 /// What the two threads share.
@@ -217,4 +267,48 @@ fn simulate(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::envs::Robot;
+
+    /// Every control at one value, whatever the state.
+    struct Hold(f64);
+
+    impl Policy for Hold {
+        fn action(&self, _: &Data, u: &mut [f64]) {
+            u.fill(self.0);
+        }
+    }
+
+    #[test]
+    fn the_lookahead_steps_the_state_under_the_last_plan_for_the_last_iterations_time() {
+        let robot = Robot::Quadruped.simulation();
+        let model = robot.load().unwrap();
+        let mut start = MjData::new(&model);
+        robot.reset(&model, &mut start, 0);
+        let initial = robot.initial_controls(&model).unwrap();
+        let mut lookahead = Lookahead::new(&model, &initial);
+
+        // Before the first plan the state is left as it is.
+        let mut state = MjData::new(&model);
+        state.copy_state_from_data(&start, STATE).unwrap();
+        lookahead.advance(&mut state);
+        assert_eq!(state.time(), start.time());
+
+        // 10 ms at the model's 2 ms step: five steps under the plan.
+        lookahead.planned(Box::new(Hold(0.1)), Duration::from_millis(10));
+        lookahead.advance(&mut state);
+        let mut by_hand = MjData::new(&model);
+        by_hand.copy_state_from_data(&start, STATE).unwrap();
+        for _ in 0..5 {
+            by_hand.ctrl_mut().fill(0.1);
+            by_hand.step();
+        }
+        assert!((state.time() - by_hand.time()).abs() < 1e-12);
+        assert_eq!(state.qpos(), by_hand.qpos());
+        assert_eq!(state.qvel(), by_hand.qvel());
+    }
 }
